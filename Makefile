@@ -1,0 +1,30 @@
+# The two commands a newcomer needs:  `make demo`  and  `make test`.
+# Both create .venv (Python 3.11) and install what is missing, once.
+VENV   ?= .venv
+PYTHON ?= python3
+CORES  ?= 2
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.wrivinder-installed
+
+.PHONY: install demo test lint clean-results
+
+install: $(STAMP)
+
+$(STAMP): requirements.txt pyproject.toml scripts/system_deps.sh
+	bash scripts/system_deps.sh
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
+demo: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) --profile profiles/local demo
+
+test: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH python -m pytest -q
+
+lint: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
+
+clean-results:
+	rm -rf results .snakemake/metadata

@@ -1,0 +1,193 @@
+"""The scene layout (input, never written to) and its validation.
+
+    <root>/images/        ground photos (.jpg/.jpeg/.png)
+    <root>/satellite.tif  RGB(A) or single-band GeoTIFF with a CRS
+    <root>/cameras_gt.csv optional: image,lat,lon,alt
+    <root>/scene.yaml     optional metadata
+Each check raises InputError naming the file and the problem.
+"""
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import rasterio
+import yaml
+from PIL import Image, UnidentifiedImageError
+from rasterio.errors import NotGeoreferencedWarning, RasterioIOError
+
+from .errors import InputError
+from .geodesy import GeoGrid
+
+IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png"}
+GT_COLUMNS = ["image", "lat", "lon", "alt"]
+LAYOUT_HELP = (
+    "A scene folder holds images/ (the ground photos, .jpg/.jpeg/.png), satellite.tif "
+    "(a GeoTIFF with a CRS), and optionally cameras_gt.csv (image,lat,lon,alt) and scene.yaml."
+)
+
+
+@dataclass(frozen=True)
+class SceneLayout:
+    root: Path
+
+    @property
+    def images_dir(self) -> Path:
+        return self.root / "images"
+
+    @property
+    def satellite(self) -> Path:
+        return self.root / "satellite.tif"
+
+    @property
+    def ground_truth(self) -> Path:
+        return self.root / "cameras_gt.csv"
+
+    @property
+    def metadata(self) -> Path:
+        return self.root / "scene.yaml"
+
+
+def list_images(images_dir) -> list[str]:
+    """Names of the photos in ``images_dir`` (sorted), without opening them."""
+    images_dir = Path(images_dir)
+    if not images_dir.is_dir():
+        raise InputError(images_dir, f"no images folder. {LAYOUT_HELP}")
+    return sorted(p.name for p in images_dir.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES and p.is_file())
+
+
+def check_images(images_dir, min_images: int) -> list[str]:
+    """Every photo decodes fully and there are at least ``min_images`` of them."""
+    names = list_images(images_dir)
+    if len(names) < min_images:
+        raise InputError(images_dir, f"{len(names)} photos found, at least {min_images} are needed "
+                                     f"(.jpg/.jpeg/.png, config sfm.min_images)")
+    for name in names:
+        path = Path(images_dir) / name
+        try:
+            with Image.open(path) as im:
+                im.load()
+                if min(im.size) < 16:
+                    raise InputError(path, f"image is {im.size[0]}x{im.size[1]} px, too small for features")
+        except (UnidentifiedImageError, OSError, SyntaxError) as err:
+            raise InputError(path, f"not a readable image ({err})") from err
+    return names
+
+
+@dataclass
+class Satellite:
+    """An RGB satellite tile and its pixel grid."""
+
+    rgb: np.ndarray  # (H, W, 3) uint8
+    grid: GeoGrid
+    path: Path
+
+
+def _to_uint8(bands: np.ndarray, path) -> np.ndarray:
+    if bands.dtype == np.uint8:
+        return bands
+    finite = bands[np.isfinite(bands)] if np.issubdtype(bands.dtype, np.floating) else bands.ravel()
+    if finite.size == 0:
+        raise InputError(path, "satellite has no finite pixel values")
+    lo, hi = np.percentile(finite, [0.5, 99.5])
+    scaled = (np.nan_to_num(bands.astype(np.float64), nan=lo) - lo) / max(hi - lo, 1e-12)
+    return (np.clip(scaled, 0, 1) * 255 + 0.5).astype(np.uint8)
+
+
+def load_satellite(path) -> Satellite:
+    """Read a GeoTIFF: it must have a CRS and 3+ bands (RGB first) or 1 band (replicated)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(path, f"satellite tile not found. {LAYOUT_HELP}")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", NotGeoreferencedWarning)
+            with rasterio.open(path) as ds:
+                if ds.crs is None:
+                    raise InputError(path, "GeoTIFF has no CRS: the tile must be geo-registered "
+                                           "(e.g. EPSG:3857 for ESRI tiles, a UTM zone for NAIP)")
+                if ds.transform.is_identity:
+                    raise InputError(path, "GeoTIFF has no geotransform (pixel-to-CRS mapping)")
+                if ds.count == 2 or ds.count == 0:
+                    raise InputError(path, f"GeoTIFF has {ds.count} bands; expected RGB(A) (3+) or 1 band")
+                bands = ds.read([1, 2, 3] if ds.count >= 3 else [1])
+                grid = GeoGrid(ds.transform, ds.crs, ds.width, ds.height)
+    except RasterioIOError as err:
+        raise InputError(path, f"not a readable GeoTIFF ({err})") from err
+    rgb = np.moveaxis(_to_uint8(bands, path), 0, -1)
+    if rgb.shape[2] == 1:
+        rgb = np.repeat(rgb, 3, axis=2)
+    if min(rgb.shape[:2]) < 32:
+        raise InputError(path, f"satellite tile is only {rgb.shape[1]}x{rgb.shape[0]} px")
+    return Satellite(np.ascontiguousarray(rgb), grid, path)
+
+
+def load_ground_truth(path, image_names) -> pd.DataFrame:
+    """image,lat,lon,alt rows; every image named must be one of the scene's photos."""
+    path = Path(path)
+    try:
+        table = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise InputError(path, f"not a readable CSV ({err})") from err
+    missing = [c for c in GT_COLUMNS if c not in table.columns]
+    if missing:
+        raise InputError(path, f"missing column(s) {missing}; expected header {','.join(GT_COLUMNS)}")
+    table = table[GT_COLUMNS].copy()
+    table["image"] = table["image"].astype(str)
+    for col in ("lat", "lon", "alt"):
+        values = pd.to_numeric(table[col], errors="coerce")
+        bad = table.loc[values.isna() | ~np.isfinite(values), "image"].tolist()
+        if bad:
+            raise InputError(path, f"column {col} is not a finite number for {bad[:5]}")
+        table[col] = values.astype(float)
+    for col, limit in (("lat", 90.0), ("lon", 180.0)):
+        out = table.loc[table[col].abs() > limit, "image"].tolist()
+        if out:
+            raise InputError(path, f"{col} outside [-{limit:g}, {limit:g}] degrees for {out[:5]}")
+    dup = table.loc[table["image"].duplicated(), "image"].tolist()
+    if dup:
+        raise InputError(path, f"image(s) listed more than once: {dup[:5]}")
+    unknown = sorted(set(table["image"]) - set(image_names))
+    if unknown:
+        raise InputError(path, f"{len(unknown)} row(s) name no photo in images/: {unknown[:5]}")
+    return table.reset_index(drop=True)
+
+
+def check_coverage(satellite: Satellite, ground_truth: pd.DataFrame) -> None:
+    """Ground-truth cameras must fall on the tile, else no placement can be right."""
+    inside = satellite.grid.bounds_lonlat_contains(ground_truth["lon"].to_numpy(), ground_truth["lat"].to_numpy())
+    if not inside.all():
+        outside = ground_truth.loc[~inside, "image"].tolist()
+        raise InputError(satellite.path, f"tile does not cover the scene: {len(outside)} of {len(inside)} "
+                                         f"ground-truth cameras lie outside it (e.g. {outside[:3]})")
+
+
+def load_metadata(path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        return {}
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as err:
+        raise InputError(path, f"not valid YAML ({err})") from err
+    if not isinstance(data, dict):
+        raise InputError(path, "expected a mapping of metadata keys")
+    return data
+
+
+def validate_scene(root, min_images: int, need_satellite: bool = True) -> dict:
+    """Check the whole scene folder; return a summary (counts, CRS, GSD)."""
+    layout = SceneLayout(Path(root))
+    names = check_images(layout.images_dir, min_images)
+    summary = {"root": str(layout.root), "images": len(names), "metadata": load_metadata(layout.metadata)}
+    gt = load_ground_truth(layout.ground_truth, names) if layout.ground_truth.is_file() else None
+    summary["ground_truth_rows"] = 0 if gt is None else len(gt)
+    if need_satellite or layout.satellite.exists():
+        sat = load_satellite(layout.satellite)
+        summary.update(crs=sat.grid.crs.to_string(), satellite_px=[sat.grid.width, sat.grid.height],
+                       gsd_m=list(sat.grid.ground_sampling_distance_m()))
+        if gt is not None:
+            check_coverage(sat, gt)
+    return summary
