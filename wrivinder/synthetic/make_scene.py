@@ -2,7 +2,7 @@
 
 import logging
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -38,9 +38,11 @@ class SyntheticSettings:
     tile_offset_frac: float = 0.2  # the photographed place is this far off the tile centre, at most
     grid_rotation_deg: float = 20.0
     ground_texel_m: float = 0.05
+    arc_radii: tuple = (5.0, 7.5, 10.0, 13.0)  # image_density: camera rings around the entrance
+    arc_spread_deg: float = 75.0
+    walk_inward_deg: float = 55.0  # reconstructed_area: view direction off the walking direction
     supersample: int = 1
     satellite_supersample: int = 2
-    extra: dict = field(default_factory=dict)
 
 
 def _photo_lighting(rng) -> Lighting:
@@ -71,8 +73,10 @@ def make_scene(settings: SyntheticSettings, out_root) -> dict:
 
     width, height = settings.image_size
     camera = PinholeCamera(width, height, settings.focal_35mm / 36.0 * max(width, height))
-    poses_fn = image_density_poses if settings.kind == "image_density" else reconstructed_area_poses
-    poses = poses_fn(plan, settings.n_images, rng)
+    if settings.kind == "image_density":
+        poses = image_density_poses(plan, settings.n_images, rng, settings.arc_radii, settings.arc_spread_deg)
+    else:
+        poses = reconstructed_area_poses(plan, settings.n_images, rng, settings.walk_inward_deg)
     centre = plan.entrance_xy if settings.kind == "image_density" else np.zeros(2)
     lighting = _photo_lighting(rng)
     look = _satellite_look(rng, lighting.sun_azimuth_deg)

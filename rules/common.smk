@@ -1,0 +1,36 @@
+# Input functions, wildcard constraints and scene resolution shared by all rules.
+import os
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+
+from wrivinder import config as wcfg
+from wrivinder.errors import InputError
+
+
+wildcard_constraints:
+    scene="[A-Za-z0-9_.-]+",
+
+
+SYNTHETIC_SCENES = wcfg.synthetic_scene_names(config)
+
+
+def scene_root(scene):
+    """The scene's folder; a scene with no data on disk stops the DAG build here."""
+    try:
+        root = wcfg.require_scene_on_disk(config, scene, Path(workflow.basedir))
+        return Path(os.path.relpath(root))  # relative, so it matches the synthetic rule's outputs
+    except InputError as err:
+        raise WorkflowError(str(err)) from None
+
+
+def scene_images(wildcards):
+    return str(scene_root(wildcards.scene) / "images")
+
+
+def stage_log(stage):
+    return f"results/{{scene}}/logs/{stage}.log"
+
+
+def stage_benchmark(stage):
+    return f"results/{{scene}}/benchmarks/{stage}.tsv"

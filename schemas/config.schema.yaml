@@ -1,0 +1,81 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: wrivinder workflow configuration (config.yaml)
+type: object
+additionalProperties: false
+required: [scenes_dir, synthetic_dir, default_scene, seed, sfm, world2model, scenes]
+properties:
+  scenes_dir: {type: string}
+  synthetic_dir: {type: string}
+  default_scene: {type: string}
+  seed: {type: integer, minimum: 0}
+  synthetic_defaults: {$ref: "#/$defs/synthetic"}
+  sfm:
+    type: object
+    additionalProperties: false
+    properties:
+      min_images: {type: integer, minimum: 2}
+      camera_model: {enum: [SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV]}
+      max_image_size: {type: integer, minimum: 64}
+      max_num_features: {type: integer, minimum: 100}
+      exhaustive_max_images: {type: integer, minimum: 2}
+      retrieval_k: {type: integer, minimum: 1}
+      vlad_words: {type: integer, minimum: 2}
+      sequential_overlap: {type: integer, minimum: 0}
+      mapper: {enum: [incremental, global]}
+      init_min_tri_angle: {type: number, exclusiveMinimum: 0}
+      init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
+      init_min_num_inliers: {type: integer, minimum: 8}
+      min_registered_fraction: {type: number, minimum: 0, maximum: 1}
+  world2model:
+    type: object
+    additionalProperties: false
+    properties:
+      ransac_max_error_m: {type: number, exclusiveMinimum: 0}
+  scenes:
+    type: object
+    propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      properties:
+        root: {type: string}
+        display_name: {type: string}
+        dataset_type: {type: string}
+        source: {type: string}
+        satellite_source: {type: string}
+        image_count: {type: integer, minimum: 0}
+        paper:
+          type: object
+          additionalProperties: false
+          properties:
+            run_time_min: {type: number}
+            world2model_m: {type: number}
+            p67_m: {type: number}
+            mean_m: {type: number}
+            centroid_m: {type: number}
+        synthetic:
+          allOf: [{$ref: "#/$defs/synthetic"}, {required: [kind, seed]}]
+$defs:
+  synthetic:
+    type: object
+    additionalProperties: false
+    properties:
+      kind: {enum: [image_density, reconstructed_area]}
+      seed: {type: integer, minimum: 0}
+      n_images: {type: integer, minimum: 2}
+      image_size: {type: array, items: {type: integer, minimum: 32}, minItems: 2, maxItems: 2}
+      focal_35mm: {type: number, exclusiveMinimum: 0}
+      lat: {type: number, minimum: -84, maximum: 84}
+      lon: {type: number, minimum: -180, maximum: 180}
+      alt: {type: number}
+      crs: {type: string}
+      gsd_m: {type: number, minimum: 0.05, maximum: 5}
+      tile_m: {type: number, minimum: 20}
+      tile_offset_frac: {type: number, minimum: 0, maximum: 0.4}
+      grid_rotation_deg: {type: number}
+      ground_texel_m: {type: number, minimum: 0.01, maximum: 0.5}
+      arc_radii: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+      arc_spread_deg: {type: number, minimum: 0, maximum: 90}
+      walk_inward_deg: {type: number, minimum: 0, maximum: 90}
+      supersample: {type: integer, minimum: 1, maximum: 4}
+      satellite_supersample: {type: integer, minimum: 1, maximum: 4}

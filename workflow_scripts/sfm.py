@@ -1,0 +1,7 @@
+"""Rule sfm: photos -> results/{scene}/sparse/ and sfm.json."""
+from wrivinder.logs import logging_to
+from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+
+with logging_to(snakemake.log[0]):
+    settings = SfmSettings(**{**snakemake.params.settings, "threads": snakemake.threads})
+    run_sfm(snakemake.input.images, snakemake.output.sparse, snakemake.output.report, settings)

@@ -1,0 +1,75 @@
+"""Scene registry and stage settings from the workflow's config dictionary.
+
+Knows nothing of Snakemake: the rules call these with ``config`` and get plain values."""
+
+from dataclasses import fields
+from pathlib import Path
+
+from .errors import InputError
+from .scene import LAYOUT_HELP, SceneLayout
+from .sfm.reconstruct import SfmSettings
+from .synthetic.make_scene import SyntheticSettings
+
+
+class SceneNotFound(InputError):
+    pass
+
+
+def scene_entry(config: dict, name: str) -> dict:
+    return config.get("scenes", {}).get(name, {})
+
+
+def is_synthetic(config: dict, name: str) -> bool:
+    return "synthetic" in scene_entry(config, name)
+
+
+def synthetic_scene_names(config: dict) -> list[str]:
+    return [name for name in config.get("scenes", {}) if is_synthetic(config, name)]
+
+
+def scene_root(config: dict, name: str, base: Path = Path(".")) -> Path:
+    """Where scene ``name`` lives: registry root, synthetic output folder, or scenes_dir/name."""
+    entry = scene_entry(config, name)
+    if "root" in entry:
+        root = Path(entry["root"])
+    elif is_synthetic(config, name):
+        root = Path(config["synthetic_dir"]) / name
+    else:
+        root = Path(config["scenes_dir"]) / name
+    return root if root.is_absolute() else base / root
+
+
+def require_scene_on_disk(config: dict, name: str, base: Path = Path(".")) -> Path:
+    """Fail at once, with where we looked and what must be there, for a scene with no data."""
+    root = scene_root(config, name, base)
+    if is_synthetic(config, name) or SceneLayout(root).images_dir.is_dir():
+        return root
+    entry = scene_entry(config, name)
+    if entry.get("source") and "root" not in entry:
+        known = (f"'{name}' is a registered {entry.get('dataset_type', '')} scene from {entry['source']} "
+                 f"(MC-Sat data is not shipped). ")
+    elif entry:
+        known = f"'{name}' is registered in config.yaml. "
+    else:
+        known = f"'{name}' is not in the config.yaml scene registry, so it was looked for under scenes_dir. "
+    raise SceneNotFound(root, f"scene not found: {known}Expected {root}/images/ with the photos. {LAYOUT_HELP} "
+                              f"Put the data there, or point at it with "
+                              f"--config scenes_dir=DIR (the scene is then DIR/{name}).")
+
+
+def _pick(cls, section: dict, **extra):
+    names = {f.name for f in fields(cls)}
+    return cls(**{k: v for k, v in {**section, **extra}.items() if k in names})
+
+
+def synthetic_settings(config: dict, name: str) -> dict:
+    """The full settings of a synthetic scene (defaults, then the scene's own), as a dict."""
+    merged = {**config.get("synthetic_defaults", {}), **scene_entry(config, name)["synthetic"]}
+    for key in ("image_size", "arc_radii"):
+        if key in merged:
+            merged[key] = tuple(merged[key])
+    return vars(_pick(SyntheticSettings, merged))
+
+
+def sfm_settings(config: dict) -> dict:
+    return vars(_pick(SfmSettings, config["sfm"], seed=config["seed"]))

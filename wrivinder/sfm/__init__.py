@@ -1,0 +1,1 @@
+"""Structure from motion with pycolmap: features, pair selection, mapping, the largest model."""

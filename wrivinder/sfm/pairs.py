@@ -1,0 +1,69 @@
+"""Which image pairs to match: all of them for small scenes; for large ones, the top-k
+neighbours by a VLAD descriptor built from the scene's own SIFT features, plus sequential
+neighbours when the file names follow capture order."""
+
+import re
+
+import numpy as np
+from scipy.cluster.vq import kmeans2
+
+
+def exhaustive_pairs(names) -> list[tuple[str, str]]:
+    return [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+
+
+def _natural_key(name: str):
+    return [int(tok) if tok.isdigit() else tok for tok in re.split(r"(\d+)", name)]
+
+
+def names_look_sequential(names) -> bool:
+    """True when every name carries a number and the numbers are distinct (e.g. IMG_0001.jpg...)."""
+    numbers = [re.findall(r"\d+", n) for n in names]
+    if not all(numbers):
+        return False
+    last = [int(n[-1]) for n in numbers]
+    return len(set(last)) == len(last)
+
+
+def sequential_pairs(names, overlap: int) -> list[tuple[str, str]]:
+    ordered = sorted(names, key=_natural_key)
+    return [(ordered[i], ordered[j]) for i in range(len(ordered)) for j in range(i + 1, min(i + 1 + overlap, len(ordered)))]
+
+
+def vlad(descriptors: list[np.ndarray], n_words: int, rng: np.random.Generator, sample_per_image: int = 300) -> np.ndarray:
+    """One L2-normalised VLAD vector per image (intra-normalised, signed square root)."""
+    root = [np.sqrt(np.abs(d.astype(np.float32)) / max(float(np.abs(d).sum(1).mean()), 1e-9)) for d in descriptors]
+    sample = np.vstack([d[rng.choice(len(d), min(len(d), sample_per_image), replace=False)] for d in root if len(d)])
+    k = int(min(n_words, max(2, len(sample) // 20)))
+    centroids, _ = kmeans2(sample, k, iter=20, minit="++", seed=rng)
+    out = np.zeros((len(root), k * sample.shape[1]), np.float32)
+    for i, d in enumerate(root):
+        if not len(d):
+            continue
+        assign = np.argmin((centroids ** 2).sum(1)[None] - 2 * d @ centroids.T, axis=1)
+        resid = np.zeros_like(centroids)
+        np.add.at(resid, assign, d - centroids[assign])
+        resid /= np.maximum(np.linalg.norm(resid, axis=1, keepdims=True), 1e-12)
+        v = resid.ravel()
+        v = np.sign(v) * np.sqrt(np.abs(v))
+        out[i] = v / max(np.linalg.norm(v), 1e-12)
+    return out
+
+
+def retrieval_pairs(names, descriptors, k: int, n_words: int, rng) -> list[tuple[str, str]]:
+    """Each image paired with its ``k`` most similar images by VLAD cosine similarity."""
+    g = vlad(descriptors, n_words, rng)
+    sim = g @ g.T
+    np.fill_diagonal(sim, -np.inf)
+    nearest = np.argsort(-sim, axis=1)[:, :k]
+    return [(names[i], names[j]) for i in range(len(names)) for j in nearest[i]]
+
+
+def unique_pairs(pairs) -> list[tuple[str, str]]:
+    seen, out = set(), []
+    for a, b in pairs:
+        key = (a, b) if a < b else (b, a)
+        if a != b and key not in seen:
+            seen.add(key)
+            out.append(key)
+    return out

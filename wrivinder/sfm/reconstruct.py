@@ -1,0 +1,148 @@
+"""The SfM stage: photos -> COLMAP binary model of the largest registered component + report."""
+
+import logging
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2  # noqa: F401  (before pycolmap)
+import numpy as np
+import pycolmap
+
+from ..errors import StageError
+from ..io import atomic_dir, write_json
+from ..scene import check_images
+from .features import extract
+from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SfmSettings:
+    min_images: int = 3
+    camera_model: str = "SIMPLE_RADIAL"
+    max_image_size: int = 1024
+    max_num_features: int = 8192
+    exhaustive_max_images: int = 120
+    retrieval_k: int = 20
+    vlad_words: int = 64
+    sequential_overlap: int = 8
+    mapper: str = "incremental"  # or "global" (pycolmap's GLOMAP)
+    init_min_tri_angle: float = 8.0
+    init_max_forward_motion: float = 0.99
+    init_min_num_inliers: int = 60
+    min_registered_fraction: float = 0.5
+    seed: int = 0
+    threads: int = 2
+
+
+def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str]:
+    if len(names) <= settings.exhaustive_max_images:
+        return exhaustive_pairs(names), "exhaustive"
+    db = pycolmap.Database.open(str(database))
+    by_name = {img.name: img.image_id for img in db.read_all_images()}
+    descriptors = [np.asarray(db.read_descriptors(by_name[n]).data) for n in names]
+    db.close()
+    pairs = retrieval_pairs(names, descriptors, settings.retrieval_k, settings.vlad_words, rng)
+    method = f"vlad_top{settings.retrieval_k}"
+    if names_look_sequential(names):
+        pairs += sequential_pairs(names, settings.sequential_overlap)
+        method += f"+sequential{settings.sequential_overlap}"
+    return unique_pairs(pairs), method
+
+
+def _match(database, pairs, pairs_file: Path, threads: int, exhaustive: bool):
+    matching = pycolmap.FeatureMatchingOptions()
+    matching.num_threads = threads
+    verification = pycolmap.TwoViewGeometryOptions()
+    if exhaustive:
+        pycolmap.match_exhaustive(database, matching_options=matching, verification_options=verification,
+                                  device=pycolmap.Device.cpu)
+        return
+    pairs_file.write_text("".join(f"{a} {b}\n" for a, b in pairs))
+    pairing = pycolmap.ImportedPairingOptions()
+    pairing.match_list_path = pairs_file
+    pycolmap.match_image_pairs(database, matching_options=matching, pairing_options=pairing,
+                               verification_options=verification, device=pycolmap.Device.cpu)
+
+
+def _map(database, images_dir, work: Path, settings: SfmSettings) -> dict:
+    out = work / "models"
+    out.mkdir()
+    if settings.mapper == "global":
+        options = pycolmap.GlobalPipelineOptions()
+        options.num_threads = settings.threads
+        options.random_seed = settings.seed
+        return pycolmap.global_mapping(database, images_dir, out, options)
+    options = pycolmap.IncrementalPipelineOptions()
+    options.num_threads = settings.threads
+    options.random_seed = settings.seed
+    options.mapper.num_threads = settings.threads
+    options.mapper.random_seed = settings.seed
+    options.mapper.init_min_tri_angle = settings.init_min_tri_angle
+    options.mapper.init_max_forward_motion = settings.init_max_forward_motion
+    options.mapper.init_min_num_inliers = settings.init_min_num_inliers
+    options.triangulation.random_seed = settings.seed
+    return pycolmap.incremental_mapping(database, images_dir, out, options)
+
+
+def model_summary(rec: pycolmap.Reconstruction) -> dict:
+    return {"images_registered": rec.num_reg_images(), "points": rec.num_points3D(),
+            "mean_track_length": rec.compute_mean_track_length(),
+            "mean_observations_per_image": rec.compute_mean_observations_per_reg_image(),
+            "mean_reprojection_error_px": rec.compute_mean_reprojection_error()}
+
+
+def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
+    """Reconstruct; write the largest model to ``sparse_out`` and the report to ``report_out``."""
+    images_dir, sparse_out = Path(images_dir), Path(sparse_out)
+    pycolmap.set_random_seed(settings.seed)
+    rng = np.random.default_rng(settings.seed)
+    names = check_images(images_dir, settings.min_images)
+    seconds = {}
+    with tempfile.TemporaryDirectory(prefix=".sfm-", dir=sparse_out.parent) as work_dir:
+        work = Path(work_dir)
+        database = work / "database.db"
+        t = time.perf_counter()
+        cameras = extract(database, images_dir, names, settings.camera_model, settings.max_image_size,
+                          settings.max_num_features, settings.threads)
+        seconds["features"] = time.perf_counter() - t
+        log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
+
+        t = time.perf_counter()
+        pairs, pair_method = select_pairs(names, database, settings, rng)
+        _match(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive")
+        db = pycolmap.Database.open(str(database))
+        verified = db.num_verified_image_pairs()
+        db.close()
+        seconds["matching"] = time.perf_counter() - t
+        log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
+
+        t = time.perf_counter()
+        models = _map(database, images_dir, work, settings)
+        seconds["mapping"] = time.perf_counter() - t
+        if not models:
+            raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
+                             f"overlap among {len(names)} photos)")
+        sizes = {k: m.num_reg_images() for k, m in models.items()}
+        best = models[max(sizes, key=sizes.get)]
+        summary = model_summary(best)
+        fraction = summary["images_registered"] / len(names)
+        log.info("mapping: %d model(s) %s; largest registers %d/%d, %d points, %.3f px in %.1f s", len(models),
+                 sorted(sizes.values(), reverse=True), summary["images_registered"], len(names), summary["points"],
+                 summary["mean_reprojection_error_px"], seconds["mapping"])
+        if fraction < settings.min_registered_fraction:
+            raise StageError(f"{images_dir}: SfM registered only {summary['images_registered']} of {len(names)} photos "
+                             f"({fraction:.0%}) in its largest model; sfm.min_registered_fraction is "
+                             f"{settings.min_registered_fraction:.0%}. Photos need more overlap.")
+        with atomic_dir(sparse_out) as tmp:
+            best.write(tmp)
+    report = {"images_given": len(names), **summary, "registered_fraction": fraction,
+              "unregistered": sorted(set(names) - {best.image(i).name for i in best.reg_image_ids()}),
+              "models_found": sorted(sizes.values(), reverse=True), "pairs": len(pairs), "pair_selection": pair_method,
+              "verified_pairs": verified, "cameras": cameras, "mapper": settings.mapper, "seconds": seconds,
+              "seconds_total": sum(seconds.values())}
+    write_json(report_out, report)
+    return report
