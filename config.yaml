@@ -26,9 +26,9 @@ sfm:
   vlad_words: 64
   sequential_overlap: 8
   mapper: incremental          # or global (pycolmap's GLOMAP)
-  init_min_tri_angle: 8.0      # COLMAP's 16 deg finds no initial pair along a forward walk
-  init_max_forward_motion: 0.99
-  init_min_num_inliers: 60
+  init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
+  init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
+  abs_pose_min_num_inliers: 15
   min_registered_fraction: 0.5 # a largest model with fewer photos is an error, not a silent bad model
 
 world2model:

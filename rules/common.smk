@@ -1,5 +1,4 @@
 # Input functions, wildcard constraints and scene resolution shared by all rules.
-import os
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -18,8 +17,7 @@ SYNTHETIC_SCENES = wcfg.synthetic_scene_names(config)
 def scene_root(scene):
     """The scene's folder; a scene with no data on disk stops the DAG build here."""
     try:
-        root = wcfg.require_scene_on_disk(config, scene, Path(workflow.basedir))
-        return Path(os.path.relpath(root))  # relative, so it matches the synthetic rule's outputs
+        return wcfg.require_scene_on_disk(config, scene, registry_base=Path(workflow.basedir))
     except InputError as err:
         raise WorkflowError(str(err)) from None
 

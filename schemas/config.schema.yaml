@@ -24,7 +24,7 @@ properties:
       mapper: {enum: [incremental, global]}
       init_min_tri_angle: {type: number, exclusiveMinimum: 0}
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
-      init_min_num_inliers: {type: integer, minimum: 8}
+      abs_pose_min_num_inliers: {type: integer, minimum: 6}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
   world2model:
     type: object

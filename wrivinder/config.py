@@ -27,21 +27,22 @@ def synthetic_scene_names(config: dict) -> list[str]:
     return [name for name in config.get("scenes", {}) if is_synthetic(config, name)]
 
 
-def scene_root(config: dict, name: str, base: Path = Path(".")) -> Path:
-    """Where scene ``name`` lives: registry root, synthetic output folder, or scenes_dir/name."""
+def scene_root(config: dict, name: str, registry_base: Path = Path(".")) -> Path:
+    """Where scene ``name`` lives: its registry ``root`` (relative to the repository, which
+    ships the registry), else the synthetic output folder or ``scenes_dir/name`` (relative to
+    the working directory, like every other workflow path)."""
     entry = scene_entry(config, name)
     if "root" in entry:
         root = Path(entry["root"])
-    elif is_synthetic(config, name):
-        root = Path(config["synthetic_dir"]) / name
-    else:
-        root = Path(config["scenes_dir"]) / name
-    return root if root.is_absolute() else base / root
+        return root if root.is_absolute() else registry_base / root
+    if is_synthetic(config, name):
+        return Path(config["synthetic_dir"]) / name
+    return Path(config["scenes_dir"]) / name
 
 
-def require_scene_on_disk(config: dict, name: str, base: Path = Path(".")) -> Path:
+def require_scene_on_disk(config: dict, name: str, registry_base: Path = Path(".")) -> Path:
     """Fail at once, with where we looked and what must be there, for a scene with no data."""
-    root = scene_root(config, name, base)
+    root = scene_root(config, name, registry_base)
     if is_synthetic(config, name) or SceneLayout(root).images_dir.is_dir():
         return root
     entry = scene_entry(config, name)

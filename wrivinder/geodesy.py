@@ -92,11 +92,11 @@ class GeoGrid:
 
     def pixel_to_crs(self, cols, rows) -> tuple[np.ndarray, np.ndarray]:
         """Continuous pixel coordinates (col, row; 0.5 = centre of the first pixel) -> CRS x, y."""
-        x, y = self.transform * (np.asarray(cols, float), np.asarray(rows, float))
+        x, y = self.transform @ (np.asarray(cols, float), np.asarray(rows, float))
         return np.asarray(x), np.asarray(y)
 
     def crs_to_pixel(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        c, r = ~self.transform * (np.asarray(x, float), np.asarray(y, float))
+        c, r = ~self.transform @ (np.asarray(x, float), np.asarray(y, float))
         return np.asarray(c), np.asarray(r)
 
     def pixel_to_lonlat(self, cols, rows) -> tuple[np.ndarray, np.ndarray]:

@@ -30,9 +30,11 @@ class SfmSettings:
     vlad_words: int = 64
     sequential_overlap: int = 8
     mapper: str = "incremental"  # or "global" (pycolmap's GLOMAP)
-    init_min_tri_angle: float = 8.0
-    init_max_forward_motion: float = 0.99
-    init_min_num_inliers: int = 60
+    # COLMAP's defaults (16 deg, 0.95, 30) register 2 of 29 photos on a forward street walk
+    # (Lund): its wide-baseline start pair triangulates too few points for the next poses.
+    init_min_tri_angle: float = 4.0
+    init_max_forward_motion: float = 1.0
+    abs_pose_min_num_inliers: int = 15
     min_registered_fraction: float = 0.5
     seed: int = 0
     threads: int = 2
@@ -83,7 +85,7 @@ def _map(database, images_dir, work: Path, settings: SfmSettings) -> dict:
     options.mapper.random_seed = settings.seed
     options.mapper.init_min_tri_angle = settings.init_min_tri_angle
     options.mapper.init_max_forward_motion = settings.init_max_forward_motion
-    options.mapper.init_min_num_inliers = settings.init_min_num_inliers
+    options.mapper.abs_pose_min_num_inliers = settings.abs_pose_min_num_inliers
     options.triangulation.random_seed = settings.seed
     return pycolmap.incremental_mapping(database, images_dir, out, options)
 
@@ -101,6 +103,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
     pycolmap.set_random_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)
     names = check_images(images_dir, settings.min_images)
+    sparse_out.parent.mkdir(parents=True, exist_ok=True)
     seconds = {}
     with tempfile.TemporaryDirectory(prefix=".sfm-", dir=sparse_out.parent) as work_dir:
         work = Path(work_dir)

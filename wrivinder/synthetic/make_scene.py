@@ -106,7 +106,7 @@ def make_scene(settings: SyntheticSettings, out_root) -> dict:
             "notes": "Procedural scene; exact ground truth in cameras_gt.csv and synthetic_truth.json."}))
         truth = {
             "settings": asdict(settings), "frame": {"lat0": frame.lat0, "lon0": frame.lon0, "alt0": frame.alt0,
-                                                   "crs": frame.crs.to_proj4()},
+                                                   "crs": frame.crs.srs},
             "up": [0.0, 0.0, 1.0], "photographed_centre_xy": centre, "tile_centre_xy": centre + offset,
             "camera": {"width": width, "height": height, "focal_px": camera.focal_px},
             "poses": [{"image": p.name, "R_cam_from_world": p.R, "C_world": p.C} for p in poses],

@@ -50,7 +50,7 @@ def render_tile(world: World, frame: LocalFrame, crs: CRS, transform, n: int, lo
     offs = (np.arange(supersample) + 0.5) / supersample
     cols = (np.arange(n)[:, None] + offs[None]).ravel()
     cc, rr = np.meshgrid(cols, cols)
-    x, y = transform * (cc.ravel(), rr.ravel())
+    x, y = transform @ (cc.ravel(), rr.ravel())
     lx, ly = Transformer.from_crs(crs, frame.crs, always_xy=True).transform(x, y)
     ground = np.stack([lx, ly, np.zeros_like(lx)], -1)
     e, az = np.radians(look.off_nadir_deg), np.radians(look.off_nadir_azimuth_deg)

@@ -108,7 +108,8 @@ class DetailField:
     and rotations, so no two places within a scene look alike to SIFT."""
 
     def __init__(self, rng: np.random.Generator, texel_m: float = 0.006, sizes=(509, 631, 787)):
-        self.tiles = [MipTexture(periodic_noise(s, rng), texel_m, wrap=True) for s in sizes]
+        self.tiles = [MipTexture(periodic_noise(s, rng), texel_m, wrap=True, min_size=1) for s in sizes]
+        self.mean = float(np.mean([tile.levels[-1].mean() for tile in self.tiles]))
         angles = rng.uniform(0, np.pi, len(sizes))
         self.rot = [np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]) for a in angles]
         self.texel_m = texel_m
@@ -120,4 +121,4 @@ class DetailField:
             ua = (rot[0, 0] * a_m + rot[0, 1] * b_m) / self.texel_m
             ub = (rot[1, 0] * a_m + rot[1, 1] * b_m) / self.texel_m
             total = total + tile.sample(ua, ub, footprint_m)
-        return (total / len(self.tiles) - 0.5) * 4.0
+        return (total / len(self.tiles) - self.mean) * 4.0

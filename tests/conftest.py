@@ -1,0 +1,34 @@
+"""Shared fixtures: the tiny synthetic scene of config.yaml, made once per test session."""
+
+from pathlib import Path
+
+import cv2  # noqa: F401  (before pycolmap anywhere in the session)
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def config() -> dict:
+    return yaml.safe_load((REPO / "config.yaml").read_text())
+
+
+@pytest.fixture(scope="session")
+def tiny_scene(tmp_path_factory, config) -> Path:
+    from wrivinder.config import synthetic_settings
+    from wrivinder.synthetic.make_scene import SyntheticSettings, make_scene
+
+    root = tmp_path_factory.mktemp("scenes") / "synth_tiny"
+    make_scene(SyntheticSettings(**synthetic_settings(config, "synth_tiny")), root)
+    return root
+
+
+@pytest.fixture(scope="session")
+def tiny_sfm(tmp_path_factory, tiny_scene, config):
+    from wrivinder.config import sfm_settings
+    from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+
+    out = tmp_path_factory.mktemp("results")
+    report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(**sfm_settings(config)))
+    return out, report

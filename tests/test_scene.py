@@ -1,0 +1,105 @@
+"""Each bad input gets an InputError naming the file and the problem."""
+
+import shutil
+
+import numpy as np
+import pandas as pd
+import pytest
+import rasterio
+from PIL import Image
+from rasterio.transform import from_origin
+
+from wrivinder.errors import InputError
+from wrivinder.scene import (check_images, load_ground_truth, load_satellite, validate_scene)
+
+
+def _photos(folder, n, size=(64, 48)):
+    folder.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(0)
+    for i in range(n):
+        Image.fromarray(rng.integers(0, 255, (size[1], size[0], 3), dtype=np.uint8)).save(folder / f"p{i}.jpg")
+    return sorted(p.name for p in folder.iterdir())
+
+
+def _tiff(path, bands=3, crs="EPSG:32616", size=64):
+    kw = dict(driver="GTiff", width=size, height=size, count=bands, dtype="uint8",
+              transform=from_origin(600000, 4322000, 0.5, 0.5))
+    if crs:
+        kw["crs"] = crs
+    with rasterio.open(path, "w", **kw) as ds:
+        ds.write(np.full((bands, size, size), 100, np.uint8))
+
+
+def test_missing_images_folder(tmp_path):
+    with pytest.raises(InputError, match="no images folder") as err:
+        check_images(tmp_path / "images", 3)
+    assert str(tmp_path / "images") in str(err.value)
+
+
+def test_too_few_images(tmp_path):
+    _photos(tmp_path / "images", 2)
+    with pytest.raises(InputError, match="2 photos found, at least 3"):
+        check_images(tmp_path / "images", 3)
+
+
+def test_corrupt_image_is_named(tmp_path):
+    _photos(tmp_path / "images", 3)
+    (tmp_path / "images" / "p1.jpg").write_bytes(b"\xff\xd8\xff garbage")
+    with pytest.raises(InputError, match="p1.jpg: not a readable image"):
+        check_images(tmp_path / "images", 3)
+
+
+def test_geotiff_without_crs(tmp_path):
+    _tiff(tmp_path / "satellite.tif", crs=None)
+    with pytest.raises(InputError, match="no CRS"):
+        load_satellite(tmp_path / "satellite.tif")
+
+
+def test_geotiff_with_two_bands(tmp_path):
+    _tiff(tmp_path / "satellite.tif", bands=2)
+    with pytest.raises(InputError, match="2 bands"):
+        load_satellite(tmp_path / "satellite.tif")
+
+
+def test_not_a_geotiff(tmp_path):
+    (tmp_path / "satellite.tif").write_text("hello")
+    with pytest.raises(InputError, match="not a readable GeoTIFF"):
+        load_satellite(tmp_path / "satellite.tif")
+
+
+def test_single_band_is_replicated(tmp_path):
+    _tiff(tmp_path / "satellite.tif", bands=1)
+    sat = load_satellite(tmp_path / "satellite.tif")
+    assert sat.rgb.shape == (64, 64, 3) and sat.grid.crs.to_epsg() == 32616
+
+
+@pytest.mark.parametrize("csv, problem", [
+    ("image,lat,lon\np0.jpg,1,2\n", "missing column"),
+    ("image,lat,lon,alt\np0.jpg,95,2,0\n", "lat outside"),
+    ("image,lat,lon,alt\np0.jpg,1,x,0\n", "lon is not a finite number"),
+    ("image,lat,lon,alt\nnope.jpg,1,2,0\n", "name no photo"),
+    ("image,lat,lon,alt\np0.jpg,1,2,0\np0.jpg,1,2,0\n", "more than once"),
+])
+def test_bad_ground_truth(tmp_path, csv, problem):
+    (tmp_path / "cameras_gt.csv").write_text(csv)
+    with pytest.raises(InputError, match=problem):
+        load_ground_truth(tmp_path / "cameras_gt.csv", ["p0.jpg", "p1.jpg"])
+
+
+def test_tile_that_does_not_cover_the_scene(tmp_path):
+    _photos(tmp_path / "images", 3)
+    _tiff(tmp_path / "satellite.tif")  # near 39.0N 85.8W
+    pd.DataFrame({"image": ["p0.jpg"], "lat": [55.7], "lon": [13.2], "alt": [0.0]}).to_csv(tmp_path / "cameras_gt.csv")
+    with pytest.raises(InputError, match="does not cover the scene"):
+        validate_scene(tmp_path, 3)
+
+
+def test_valid_synthetic_scene_passes(tiny_scene, tmp_path):
+    summary = validate_scene(tiny_scene, 3)
+    assert summary["images"] == 12 and summary["ground_truth_rows"] == 12
+    assert summary["gsd_m"] == pytest.approx([0.5, 0.5], rel=1e-2)
+    broken = tmp_path / "copy"
+    shutil.copytree(tiny_scene, broken)
+    (broken / "satellite.tif").unlink()
+    with pytest.raises(InputError, match="satellite tile not found"):
+        validate_scene(broken, 3)

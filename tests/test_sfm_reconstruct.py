@@ -1,0 +1,46 @@
+"""SfM on the tiny synthetic scene, and its refusal to go on with too little."""
+
+import cv2  # noqa: F401
+import numpy as np
+import pandas as pd
+import pycolmap
+import pytest
+from PIL import Image
+
+from wrivinder.errors import StageError
+from wrivinder.io import read_json
+from wrivinder.sfm.features import camera_groups
+from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+from wrivinder.world2model import camera_centres, world2model
+
+
+def test_tiny_scene_registers_all_photos_accurately(tiny_sfm, tiny_scene):
+    out, report = tiny_sfm
+    assert report["images_registered"] == report["images_given"] == 12
+    assert report["mean_reprojection_error_px"] < 1.0
+    assert report["cameras"][0]["focal_source"] == "exif" and len(report["cameras"]) == 1
+    assert read_json(out / "sfm.json")["version"] == 1
+    rec = pycolmap.Reconstruction(out / "sparse")
+    assert rec.num_reg_images() == 12 and rec.num_points3D() > 200
+    result = world2model(camera_centres(rec), pd.read_csv(tiny_scene / "cameras_gt.csv"), 12, max_error_m=1.0)
+    assert result.p67_m < 0.05  # metres, after the similarity brings the model to metric scale
+    assert abs(rec.cameras[1].focal_length - 311.11) / 311.11 < 0.02
+
+
+def test_photos_of_one_camera_share_intrinsics(tiny_scene, tmp_path):
+    names = sorted(p.name for p in (tiny_scene / "images").iterdir())
+    Image.fromarray(np.zeros((300, 400, 3), np.uint8)).save(tmp_path / "other.png")
+    groups = camera_groups(tiny_scene / "images", names)
+    assert len(groups) == 1 and len(next(iter(groups.values()))) == 12
+    no_exif = camera_groups(tmp_path, ["other.png"])
+    assert list(no_exif)[0][4] is None  # no EXIF focal: its own camera, COLMAP's default prior
+
+
+def test_unrelated_photos_are_a_clear_error(tmp_path):
+    rng = np.random.default_rng(0)
+    (tmp_path / "images").mkdir()
+    for i in range(4):
+        Image.fromarray(rng.integers(0, 255, (240, 320, 3), dtype=np.uint8)).save(tmp_path / "images" / f"{i}.png")
+    with pytest.raises(StageError, match="no model|registered only"):
+        run_sfm(tmp_path / "images", tmp_path / "out" / "sparse", tmp_path / "out" / "sfm.json", SfmSettings())
+    assert not (tmp_path / "out" / "sparse").exists() and not (tmp_path / "out" / "sfm.json").exists()

@@ -1,0 +1,45 @@
+"""The Snakemake workflow itself: DAG-time errors, the tiny scene through the job-submission
+path (cluster-generic with a local submit command), and a no-op rerun."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
+             "--configfile", str(REPO / "config.yaml")]
+
+
+def _run(args, workdir, timeout=600):
+    return subprocess.run(SNAKEMAKE + ["--directory", str(workdir)] + args, capture_output=True, text=True,
+                          timeout=timeout, env={**os.environ, "PYTHONPATH": str(REPO)})
+
+
+def test_mc_sat_scene_not_on_disk_fails_at_dag_build(tmp_path):
+    result = _run(["-n", "--cores", "1", "results/APL_Front_Door/sfm.json"], tmp_path)
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "scene not found" in out and "APL_Front_Door/images/" in out and "ULTRAA" in out
+
+
+def test_config_typo_is_named(tmp_path):
+    result = _run(["-n", "--cores", "1", "demo", "--config", "sfm_typo=1"], tmp_path)
+    assert result.returncode != 0
+    assert "sfm_typo" in result.stdout + result.stderr
+
+
+@pytest.mark.workflow
+def test_tiny_scene_through_cluster_submission_then_nothing_to_do(tmp_path):
+    submit = REPO / "tests" / "data" / "local_submit.sh"
+    result = _run(["--executor", "cluster-generic", "--cluster-generic-submit-cmd", str(submit), "--jobs", "2",
+                   "--latency-wait", "5", "results/synth_tiny/sfm.json"], tmp_path, timeout=900)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert (tmp_path / "results/synth_tiny/sparse/images.bin").is_file()
+    assert (tmp_path / "data/synthetic/synth_tiny/satellite.tif").is_file()
+    assert (tmp_path / "results/synth_tiny/benchmarks/sfm.tsv").is_file()
+    assert "features:" in (tmp_path / "results/synth_tiny/logs/sfm.log").read_text()
+    again = _run(["-n", "--cores", "1", "results/synth_tiny/sfm.json"], tmp_path)
+    assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
