@@ -9,6 +9,8 @@ rule sfm:
         report="results/{scene}/sfm.json",
     params:
         settings=wcfg.sfm_settings(config),
+    conda:
+        "../envs/wrivinder.yaml"
     threads: 2
     resources:
         mem_mb=8000,

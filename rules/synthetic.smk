@@ -13,6 +13,8 @@ rule synthetic_scene:
         scene="|".join(SYNTHETIC_SCENES) or "(?!)",
     params:
         settings=lambda w: wcfg.synthetic_settings(config, w.scene),
+    conda:
+        "../envs/wrivinder.yaml"
     threads: 2
     resources:
         mem_mb=6000,

@@ -88,13 +88,17 @@ def _building(plan, rng, u0, v0, u1, v1, door_on_front=False):
     return b
 
 
+def _tree_at(plan, rng, uv):
+    r = float(rng.uniform(1.8, 3.2))
+    plan.trees.append(Tree(tuple(plan.to_world(np.asarray(uv, float))), r, float(rng.uniform(1.6, 2.4) * r),
+                           float(rng.uniform(1.8, 3.0)), _colour(rng, (0.18, 0.34, 0.12), 0.05)))
+
+
 def _trees_along(plan, rng, p0, p1, spacing, jitter=1.0):
-    length = float(np.hypot(*(np.asarray(p1) - np.asarray(p0))))
-    for t in np.arange(spacing / 2, length, spacing) / max(length, 1e-9):
-        uv = np.asarray(p0) + t * (np.asarray(p1) - np.asarray(p0)) + rng.normal(0, jitter, 2)
-        r = float(rng.uniform(1.8, 3.2))
-        plan.trees.append(Tree(tuple(plan.to_world(uv)), r, float(rng.uniform(1.6, 2.4) * r), float(rng.uniform(1.8, 3.0)),
-                               _colour(rng, (0.18, 0.34, 0.12), 0.05)))
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    length = float(np.hypot(*(p1 - p0)))
+    for t in np.arange(spacing / 2, length, spacing) / length:
+        _tree_at(plan, rng, p0 + t * (p1 - p0) + rng.normal(0, jitter, 2))
 
 
 def _cars_in_rows(plan, rng, u0, v0, u1, v1, stall_w=2.6, p_photo=0.5, p_sat=0.6):
@@ -120,12 +124,12 @@ def _block(plan, rng, bu, bv, kind):
     elif kind == "plaza":
         plan.patches.append(GroundPatch("plaza", plan.rect(u0 + 2, v0 + 2, u1 - 2, v1 - 2)))
         for uv in rng.uniform([u0 + 6, v0 + 6], [u1 - 6, v1 - 6], (6, 2)):
-            _trees_along(plan, rng, uv, uv + 0.01, 1.0, 0.0)
+            _tree_at(plan, rng, uv)
     elif kind == "park":
         plan.patches.append(GroundPatch("gravel", plan.rect(u0, bv - 1.5, u1, bv + 1.5)))
         for uv in rng.uniform([u0 + 3, v0 + 3], [u1 - 3, v1 - 3], (12, 2)):
             if abs(uv[1] - bv) > 3:
-                _trees_along(plan, rng, uv, uv + 0.01, 1.0, 0.0)
+                _tree_at(plan, rng, uv)
     else:  # buildings
         w, d = rng.uniform(24, 40), rng.uniform(18, 30)
         cu, cv = bu + rng.uniform(-6, 6), bv + rng.uniform(-4, 4)
@@ -147,7 +151,7 @@ def _central_block(plan, rng, kind):
     plan.patches.append(GroundPatch("parking", plan.rect(15, v0 + 1, u1 - 1, bv0 - 1)))
     _cars_in_rows(plan, rng, 16, v0 + 1, u1 - 2, bv0 - 1, p_photo=0.6, p_sat=0.6)
     for uv in ((-14.5, v0 + 9.5), (-24, v0 + 9), (-27, bv0 + d - 2), (27, bv0 + d + 3), (-20, v1 - 3), (8, v1 - 3)):
-        _trees_along(plan, rng, uv, np.asarray(uv) + 0.01, 1.0, 0.3)
+        _tree_at(plan, rng, np.asarray(uv) + rng.normal(0, 0.3, 2))
     plan.entrance_xy = plan.to_world([0.0, bv0])
     plan.entrance_normal = plan.to_world([0.0, -1.0])
     r, off_u, off_v = 3.0, BLOCK_U / 2 + SIDEWALK_W / 2, BLOCK_V / 2 + SIDEWALK_W / 2
@@ -173,7 +177,7 @@ def plan_world(rng: np.random.Generator, half_extent: float, grid_rotation_deg: 
             if iu == 0 and iv == 0:
                 _central_block(plan, rng, kind)
             else:
-                _block(plan, rng, bu, bv, rng.choice(["buildings", "buildings", "parking", "plaza", "park"]))
+                _block(plan, rng, bu, bv, rng.choice(["buildings", "buildings", "buildings", "parking", "plaza", "park"]))
     for iu in range(-nu, nu + 2):  # road markings: dashed centre lines and crosswalks
         u = (iu - 0.5) * PITCH_U
         for v in np.arange(-reach, reach, 6.0):
