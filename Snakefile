@@ -13,6 +13,7 @@ validate(config, "schemas/config.schema.yaml")
 
 include: "rules/common.smk"
 include: "rules/synthetic.smk"
+include: "rules/scene.smk"
 include: "rules/sfm.smk"
 
 

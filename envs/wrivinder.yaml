@@ -15,6 +15,7 @@ dependencies:
       - tqdm==4.70.1
       - opencv-python-headless==5.1.0.95
       - pycolmap==4.2.1
+      - numba==0.68.1
       - open3d-cpu==0.20.0
       - rasterio==1.4.4
       - pyproj==3.7.2

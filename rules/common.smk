@@ -26,6 +26,16 @@ def scene_images(wildcards):
     return str(scene_root(wildcards.scene) / "images")
 
 
+def scene_files(wildcards):
+    """The scene's inputs that exist (a synthetic scene's are all made by its rule)."""
+    root = scene_root(wildcards.scene)
+    files = {"images": str(root / "images")}
+    for key, name in (("satellite", "satellite.tif"), ("ground_truth", "cameras_gt.csv"), ("metadata", "scene.yaml")):
+        if wildcards.scene in SYNTHETIC_SCENES or (root / name).exists():
+            files[key] = str(root / name)
+    return files
+
+
 def stage_log(stage):
     return f"results/{{scene}}/logs/{stage}.log"
 

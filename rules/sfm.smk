@@ -4,6 +4,7 @@
 rule sfm:
     input:
         images=scene_images,
+        checked="results/{scene}/scene.json",
     output:
         sparse=directory("results/{scene}/sparse"),
         report="results/{scene}/sfm.json",

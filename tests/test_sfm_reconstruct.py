@@ -44,3 +44,14 @@ def test_unrelated_photos_are_a_clear_error(tmp_path):
     with pytest.raises(StageError, match="no model|registered only"):
         run_sfm(tmp_path / "images", tmp_path / "out" / "sparse", tmp_path / "out" / "sfm.json", SfmSettings())
     assert not (tmp_path / "out" / "sparse").exists() and not (tmp_path / "out" / "sfm.json").exists()
+
+
+@pytest.mark.parametrize("overrides", [
+    {"exhaustive_max_images": 5, "retrieval_k": 4, "sequential_overlap": 3},  # VLAD + sequential pairs
+    {"mapper": "global"},  # pycolmap's GLOMAP
+])
+def test_other_pairing_and_mapper_paths(tiny_scene, tmp_path, overrides):
+    report = run_sfm(tiny_scene / "images", tmp_path / "sparse", tmp_path / "sfm.json", SfmSettings(**overrides))
+    assert report["images_registered"] >= 11 and report["mean_reprojection_error_px"] < 1.0
+    if "exhaustive_max_images" in overrides:
+        assert report["pair_selection"] == "vlad_top4+sequential3" and report["pairs"] < 66

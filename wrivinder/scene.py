@@ -184,7 +184,8 @@ def validate_scene(root, min_images: int, need_satellite: bool = True) -> dict:
     summary = {"root": str(layout.root), "images": len(names), "metadata": load_metadata(layout.metadata)}
     gt = load_ground_truth(layout.ground_truth, names) if layout.ground_truth.is_file() else None
     summary["ground_truth_rows"] = 0 if gt is None else len(gt)
-    if need_satellite or layout.satellite.exists():
+    summary["satellite"] = layout.satellite.exists()
+    if need_satellite or summary["satellite"]:
         sat = load_satellite(layout.satellite)
         summary.update(crs=sat.grid.crs.to_string(), satellite_px=[sat.grid.width, sat.grid.height],
                        gsd_m=list(sat.grid.ground_sampling_distance_m()))

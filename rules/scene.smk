@@ -1,0 +1,18 @@
+# Check a scene's input folder once, before any stage spends time on it.
+
+
+rule scene_check:
+    input:
+        unpack(scene_files),
+    output:
+        "results/{scene}/scene.json",
+    params:
+        min_images=config["sfm"]["min_images"],
+        root=lambda w: str(scene_root(w.scene)),
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    log:
+        stage_log("scene_check"),
+    script:
+        "../workflow_scripts/scene_check.py"
