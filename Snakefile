@@ -15,6 +15,7 @@ include: "rules/common.smk"
 include: "rules/synthetic.smk"
 include: "rules/scene.smk"
 include: "rules/sfm.smk"
+include: "rules/splat.smk"
 
 
 localrules:

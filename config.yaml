@@ -31,6 +31,18 @@ sfm:
   abs_pose_min_num_inliers: 15
   min_registered_fraction: 0.5 # a largest model with fewer photos is an error, not a silent bad model
 
+splat:
+  iterations: 3000
+  downscale: 4.0               # train at photo size / 4 (256x192 for 1024x768 photos)
+  sh_degree: 3
+  holdout_every: 8             # every 8th photo is held out for the PSNR/SSIM report
+  lambda_dssim: 0.2
+  lr_scale: 3.0                # reference 3DGS rates x3: the budget is 10x shorter
+  densify:
+    grad_threshold: 0.0002
+    every: 50
+    max_gaussians: 200000
+
 world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity
 

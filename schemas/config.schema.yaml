@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: wrivinder workflow configuration (config.yaml)
 type: object
 additionalProperties: false
-required: [scenes_dir, synthetic_dir, default_scene, seed, sfm, world2model, scenes]
+required: [scenes_dir, synthetic_dir, default_scene, seed, sfm, splat, world2model, scenes]
 properties:
   scenes_dir: {type: string}
   synthetic_dir: {type: string}
@@ -26,6 +26,35 @@ properties:
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
+  splat:
+    type: object
+    additionalProperties: false
+    properties:
+      iterations: {type: integer, minimum: 1}
+      downscale: {type: number, minimum: 1}
+      sh_degree: {type: integer, minimum: 0, maximum: 3}
+      holdout_every: {type: integer, minimum: 0}
+      lambda_dssim: {type: number, minimum: 0, maximum: 1}
+      lr_means: {type: number, exclusiveMinimum: 0}
+      lr_scale: {type: number, exclusiveMinimum: 0}
+      lr_sh0: {type: number, exclusiveMinimum: 0}
+      lr_opacity: {type: number, exclusiveMinimum: 0}
+      lr_scales: {type: number, exclusiveMinimum: 0}
+      lr_quats: {type: number, exclusiveMinimum: 0}
+      init_opacity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      densify:
+        type: object
+        additionalProperties: false
+        properties:
+          start_frac: {type: number, minimum: 0, maximum: 1}
+          stop_frac: {type: number, minimum: 0, maximum: 1}
+          every: {type: integer, minimum: 1}
+          reset_every_frac: {type: number, exclusiveMinimum: 0, maximum: 1}
+          grad_threshold: {type: number, exclusiveMinimum: 0}
+          dense_frac: {type: number, exclusiveMinimum: 0}
+          prune_opacity: {type: number, minimum: 0, maximum: 1}
+          prune_scale_frac: {type: number, exclusiveMinimum: 0}
+          max_gaussians: {type: integer, minimum: 1}
   world2model:
     type: object
     additionalProperties: false

@@ -17,7 +17,8 @@ def config() -> dict:
 @pytest.fixture(scope="session")
 def tiny_scene(tmp_path_factory, config) -> Path:
     from wrivinder.config import synthetic_settings
-    from wrivinder.synthetic.make_scene import SyntheticSettings, make_scene
+    from wrivinder.synthetic.make_scene import make_scene
+    from wrivinder.synthetic.settings import SyntheticSettings
 
     root = tmp_path_factory.mktemp("scenes") / "synth_tiny"
     make_scene(SyntheticSettings(**synthetic_settings(config, "synth_tiny")), root)
@@ -27,7 +28,8 @@ def tiny_scene(tmp_path_factory, config) -> Path:
 @pytest.fixture(scope="session")
 def tiny_sfm(tmp_path_factory, tiny_scene, config):
     from wrivinder.config import sfm_settings
-    from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+    from wrivinder.sfm.reconstruct import run_sfm
+    from wrivinder.sfm.settings import SfmSettings
 
     out = tmp_path_factory.mktemp("results")
     report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(**sfm_settings(config)))

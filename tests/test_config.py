@@ -4,8 +4,8 @@ import pytest
 
 from wrivinder.config import (SceneNotFound, require_scene_on_disk, scene_root, sfm_settings, synthetic_scene_names,
                               synthetic_settings)
-from wrivinder.sfm.reconstruct import SfmSettings
-from wrivinder.synthetic.make_scene import SyntheticSettings
+from wrivinder.sfm.settings import SfmSettings
+from wrivinder.synthetic.settings import SyntheticSettings
 
 
 def test_registry_lists_the_fifteen_mc_sat_scenes_with_paper_figures(config):

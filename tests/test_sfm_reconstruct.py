@@ -10,7 +10,8 @@ from PIL import Image
 from wrivinder.errors import StageError
 from wrivinder.io import read_json
 from wrivinder.sfm.features import camera_groups
-from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+from wrivinder.sfm.reconstruct import run_sfm
+from wrivinder.sfm.settings import SfmSettings
 from wrivinder.world2model import camera_centres, world2model
 
 

@@ -1,6 +1,7 @@
 """Rule sfm: photos -> results/{scene}/sparse/ and sfm.json."""
 from wrivinder.logs import logging_to
-from wrivinder.sfm.reconstruct import SfmSettings, run_sfm
+from wrivinder.sfm.reconstruct import run_sfm
+from wrivinder.sfm.settings import SfmSettings
 
 with logging_to(snakemake.log[0]):
     settings = SfmSettings(**{**snakemake.params.settings, "threads": snakemake.threads})

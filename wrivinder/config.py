@@ -7,8 +7,9 @@ from pathlib import Path
 
 from .errors import InputError
 from .scene import LAYOUT_HELP, SceneLayout
-from .sfm.reconstruct import SfmSettings
-from .synthetic.make_scene import SyntheticSettings
+from .sfm.settings import SfmSettings
+from .splat.settings import DensifySettings, SplatSettings
+from .synthetic.settings import SyntheticSettings
 
 
 class SceneNotFound(InputError):
@@ -74,3 +75,16 @@ def synthetic_settings(config: dict, name: str) -> dict:
 
 def sfm_settings(config: dict) -> dict:
     return vars(_pick(SfmSettings, config["sfm"], seed=config["seed"]))
+
+
+def splat_settings(config: dict) -> dict:
+    """Plain dict (Snakemake params) of the splat stage's settings, seed included."""
+    section = dict(config["splat"])
+    densify = vars(_pick(DensifySettings, section.pop("densify", {})))
+    return {**vars(_pick(SplatSettings, section, seed=config["seed"])), "densify": densify}
+
+
+def splat_settings_from(values: dict) -> SplatSettings:
+    values = dict(values)
+    densify = values.pop("densify", {})
+    return _pick(SplatSettings, values, densify=_pick(DensifySettings, densify))

@@ -3,7 +3,6 @@
 import logging
 import tempfile
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import cv2  # noqa: F401  (before pycolmap)
@@ -14,30 +13,10 @@ from ..errors import StageError
 from ..io import atomic_dir, write_json
 from ..scene import check_images
 from .features import extract
+from .settings import SfmSettings
 from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class SfmSettings:
-    min_images: int = 3
-    camera_model: str = "SIMPLE_RADIAL"
-    max_image_size: int = 1024
-    max_num_features: int = 8192
-    exhaustive_max_images: int = 120
-    retrieval_k: int = 20
-    vlad_words: int = 64
-    sequential_overlap: int = 8
-    mapper: str = "incremental"  # or "global" (pycolmap's GLOMAP)
-    # COLMAP's defaults (16 deg, 0.95, 30) register 2 of 29 photos on a forward street walk
-    # (Lund): its wide-baseline start pair triangulates too few points for the next poses.
-    init_min_tri_angle: float = 4.0
-    init_max_forward_motion: float = 1.0
-    abs_pose_min_num_inliers: int = 15
-    min_registered_fraction: float = 0.5
-    seed: int = 0
-    threads: int = 2
 
 
 def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str]:

@@ -52,17 +52,32 @@ def bin_gaussians(means2d, radii, depths, valid, width, height):
     return ids, offsets
 
 
+@nb.njit(inline="always")
+def _gather(ids, start, end, means2d, conics, opacities, log_cut, features):
+    """The tile's Gaussians as one contiguous block (x, y, a, b, c, opacity, cut, f0..f3),
+    so the 256 pixels that walk it read memory in order."""
+    local = np.empty((end - start, 11), np.float32)
+    for k in range(start, end):
+        g = ids[k]
+        row = local[k - start]
+        row[0], row[1] = means2d[g, 0], means2d[g, 1]
+        row[2], row[3], row[4] = conics[g, 0], conics[g, 1], conics[g, 2]
+        row[5], row[6] = opacities[g], log_cut[g]
+        row[7], row[8], row[9], row[10] = features[g, 0], features[g, 1], features[g, 2], features[g, 3]
+    return local
+
+
 @nb.njit(inline="always", fastmath=True)
-def _fragment(g, px, py, means2d, conics, opacities, log_cut):
-    """alpha, G, dx, dy of Gaussian g at a pixel; alpha 0 when it cannot reach 1/255
-    (``log_cut`` = log(ALPHA_MIN / opacity) lets most far fragments skip the exp)."""
-    dx = px - means2d[g, 0]
-    dy = py - means2d[g, 1]
-    power = -0.5 * (conics[g, 0] * dx * dx + conics[g, 2] * dy * dy) - conics[g, 1] * dx * dy
-    if power > 0.0 or power < log_cut[g]:
+def _local_fragment(row, px, py):
+    """alpha, G, dx, dy of a gathered Gaussian at a pixel; alpha 0 when it cannot reach
+    1/255 (the cut, log(ALPHA_MIN / opacity), lets most far fragments skip the exp)."""
+    dx = px - row[0]
+    dy = py - row[1]
+    power = -0.5 * (row[2] * dx * dx + row[4] * dy * dy) - row[3] * dx * dy
+    if power > 0.0 or power < row[6]:
         return 0.0, 0.0, dx, dy
     gauss = np.exp(power)
-    return min(ALPHA_MAX, opacities[g] * gauss), gauss, dx, dy
+    return min(ALPHA_MAX, row[5] * gauss), gauss, dx, dy
 
 
 @nb.njit(cache=True)
@@ -85,6 +100,7 @@ def forward(ids, offsets, means2d, conics, opacities, features, width, height, n
     for chunk in nb.prange(n_chunks):
         for tile in range(chunk, n_tiles, n_chunks):
             start, end = offsets[tile], offsets[tile + 1]
+            local = _gather(ids, start, end, means2d, conics, opacities, log_cut, features)
             tx0 = (tile % tiles_x) * TILE
             ty0 = (tile // tiles_x) * TILE
             for py_i in range(ty0, min(ty0 + TILE, height)):
@@ -93,21 +109,21 @@ def forward(ids, offsets, means2d, conics, opacities, features, width, height, n
                     t = 1.0
                     acc0 = acc1 = acc2 = acc3 = 0.0
                     seen = 0
-                    for k in range(start, end):
-                        g = ids[k]
-                        alpha, _, _, _ = _fragment(g, px, py, means2d, conics, opacities, log_cut)
+                    for k in range(end - start):
+                        row = local[k]
+                        alpha, _, _, _ = _local_fragment(row, px, py)
                         if alpha < ALPHA_MIN:
                             continue
                         next_t = t * (1.0 - alpha)
                         if next_t < T_MIN:
                             break
                         w = alpha * t
-                        acc0 += features[g, 0] * w
-                        acc1 += features[g, 1] * w
-                        acc2 += features[g, 2] * w
-                        acc3 += features[g, 3] * w
+                        acc0 += row[7] * w
+                        acc1 += row[8] * w
+                        acc2 += row[9] * w
+                        acc3 += row[10] * w
                         t = next_t
-                        seen = k - start + 1
+                        seen = k + 1
                     image[py_i, px_i, 0] = acc0
                     image[py_i, px_i, 1] = acc1
                     image[py_i, px_i, 2] = acc2
@@ -130,6 +146,7 @@ def backward(ids, offsets, means2d, conics, opacities, features, final_t, n_seen
         out = grads[chunk]
         for tile in range(chunk, n_tiles, n_chunks):
             start = offsets[tile]
+            local = _gather(ids, start, offsets[tile + 1], means2d, conics, opacities, log_cut, features)
             tx0 = (tile % tiles_x) * TILE
             ty0 = (tile // tiles_x) * TILE
             for py_i in range(ty0, min(ty0 + TILE, height)):
@@ -146,9 +163,10 @@ def backward(ids, offsets, means2d, conics, opacities, features, final_t, n_seen
                     gi2 = grad_image[py_i, px_i, 2]
                     gi3 = grad_image[py_i, px_i, 3]
                     g_a = grad_alpha[py_i, px_i]
-                    for k in range(start + n_seen[py_i, px_i] - 1, start - 1, -1):
-                        g = ids[k]
-                        alpha, gauss, dx, dy = _fragment(g, px, py, means2d, conics, opacities, log_cut)
+                    for k in range(n_seen[py_i, px_i] - 1, -1, -1):
+                        row = local[k]
+                        g = ids[start + k]
+                        alpha, gauss, dx, dy = _local_fragment(row, px, py)
                         if alpha < ALPHA_MIN:
                             continue
                         t = t / (1.0 - alpha)
@@ -156,7 +174,7 @@ def backward(ids, offsets, means2d, conics, opacities, features, final_t, n_seen
                         behind1 = last_alpha * last1 + (1.0 - last_alpha) * behind1
                         behind2 = last_alpha * last2 + (1.0 - last_alpha) * behind2
                         behind3 = last_alpha * last3 + (1.0 - last_alpha) * behind3
-                        f0, f1, f2, f3 = features[g, 0], features[g, 1], features[g, 2], features[g, 3]
+                        f0, f1, f2, f3 = row[7], row[8], row[9], row[10]
                         w = alpha * t
                         out[g, 6] += w * gi0
                         out[g, 7] += w * gi1
@@ -167,10 +185,10 @@ def backward(ids, offsets, means2d, conics, opacities, features, final_t, n_seen
                         d_alpha += g_a * t_final / (1.0 - alpha)  # alpha output = 1 - prod(1 - alpha_i)
                         last0, last1, last2, last3 = f0, f1, f2, f3
                         last_alpha = alpha
-                        if opacities[g] * gauss >= ALPHA_MAX:
+                        if row[5] * gauss >= ALPHA_MAX:
                             continue  # clamped: no gradient reaches opacity or shape
-                        d_power = d_alpha * opacities[g] * gauss
-                        a, b, c = conics[g, 0], conics[g, 1], conics[g, 2]
+                        d_power = d_alpha * row[5] * gauss
+                        a, b, c = row[2], row[3], row[4]
                         out[g, 0] += d_power * (a * dx + b * dy)
                         out[g, 1] += d_power * (b * dx + c * dy)
                         out[g, 2] += d_power * (-0.5 * dx * dx)

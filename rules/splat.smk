@@ -1,0 +1,24 @@
+# 3D Gaussian Splatting in the SfM frame: sparse/ + photos -> splat.ply, splat.json.
+
+
+rule splat:
+    input:
+        sparse="results/{scene}/sparse",
+        images=scene_images,
+    output:
+        ply="results/{scene}/splat.ply",
+        report="results/{scene}/splat.json",
+    params:
+        settings=wcfg.splat_settings(config),
+    conda:
+        "../envs/wrivinder.yaml"
+    threads: 2
+    resources:
+        mem_mb=6000,
+        runtime=60,
+    log:
+        stage_log("splat"),
+    benchmark:
+        stage_benchmark("splat")
+    script:
+        "../workflow_scripts/splat.py"

@@ -1,0 +1,25 @@
+"""Training on the tiny scene: the splats learn the photos and stay in the SfM frame."""
+
+import numpy as np
+import pycolmap
+
+from wrivinder.io import read_json
+from wrivinder.splat.ply import read_ply
+from wrivinder.splat.settings import DensifySettings, SplatSettings
+from wrivinder.splat.train import train_splats
+
+
+def test_tiny_scene_trains_densifies_and_saves_in_the_sfm_frame(tiny_sfm, tiny_scene, tmp_path):
+    out, _ = tiny_sfm
+    settings = SplatSettings(iterations=120, downscale=4.0, holdout_every=6, densify=DensifySettings(every=30))
+    report = train_splats(out / "sparse", tiny_scene / "images", tmp_path / "splat.ply", tmp_path / "splat.json",
+                          settings)
+    assert report["train"]["psnr"] > 20.0 and report["held_out"]["views"] == 2
+    assert report["gaussians"] > report["initial_gaussians"]  # densification added Gaussians
+    assert read_json(tmp_path / "splat.json")["iterations"] == 120
+    cloud = read_ply(tmp_path / "splat.ply")
+    assert len(cloud) == report["gaussians"] and cloud.sh.shape[1] == 16
+    points = np.array([p.xyz for p in pycolmap.Reconstruction(out / "sparse").points3D.values()])
+    lo, hi = np.percentile(points, 2, axis=0), np.percentile(points, 98, axis=0)
+    inside = np.all((cloud.means > lo - 0.2 * (hi - lo)) & (cloud.means < hi + 0.2 * (hi - lo)), axis=1)
+    assert inside.mean() > 0.95  # no hidden normalisation: the splats sit where the sparse points are

@@ -1,0 +1,24 @@
+"""Settings of the SfM stage (defaults; config.yaml overrides them)."""
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SfmSettings:
+    min_images: int = 3
+    camera_model: str = "SIMPLE_RADIAL"
+    max_image_size: int = 1024
+    max_num_features: int = 8192
+    exhaustive_max_images: int = 120
+    retrieval_k: int = 20
+    vlad_words: int = 64
+    sequential_overlap: int = 8
+    mapper: str = "incremental"  # or "global" (pycolmap's GLOMAP)
+    # COLMAP's defaults (16 deg, 0.95, 30) register 2 of 29 photos on a forward street walk
+    # (Lund): its wide-baseline start pair triangulates too few points for the next poses.
+    init_min_tri_angle: float = 4.0
+    init_max_forward_motion: float = 1.0
+    abs_pose_min_num_inliers: int = 15
+    min_registered_fraction: float = 0.5
+    seed: int = 0
+    threads: int = 2

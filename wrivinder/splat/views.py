@@ -1,0 +1,62 @@
+"""Training views from an SfM model: undistorted, downscaled photos with pinhole cameras."""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2  # noqa: F401  (before pycolmap)
+import numpy as np
+import pycolmap
+import torch
+
+from ..errors import InputError
+from .rasterize import Camera
+
+
+@dataclass
+class View:
+    name: str
+    image: torch.Tensor  # (H, W, 3) float32 in [0, 1]
+    camera: Camera
+    centre: np.ndarray  # camera centre in the model frame
+
+
+def load_reconstruction(sparse_dir) -> pycolmap.Reconstruction:
+    sparse_dir = Path(sparse_dir)
+    if not (sparse_dir / "images.bin").is_file():
+        raise InputError(sparse_dir, "no COLMAP model here (images.bin missing); run the sfm stage first")
+    return pycolmap.Reconstruction(sparse_dir)
+
+
+def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float) -> list[View]:
+    """Every registered photo, undistorted to a pinhole camera and shrunk by ``downscale``."""
+    options = pycolmap.UndistortCameraOptions()
+    views = []
+    for image_id in sorted(rec.reg_image_ids(), key=lambda i: rec.image(i).name):
+        image = rec.image(image_id)
+        path = Path(images_dir) / image.name
+        bitmap = pycolmap.Bitmap.read(str(path), True)
+        if bitmap is None:
+            raise InputError(path, "could not read the photo the SfM model names")
+        camera = rec.cameras[image.camera_id]
+        if not camera.is_undistorted():
+            bitmap, camera = pycolmap.undistort_image(options, bitmap, camera)
+        rgb = bitmap.to_array()
+        width, height = int(round(camera.width / downscale)), int(round(camera.height / downscale))
+        rgb = cv2.resize(rgb, (width, height), interpolation=cv2.INTER_AREA)
+        K = np.array(camera.calibration_matrix(), np.float64)
+        K[0] *= width / camera.width
+        K[1] *= height / camera.height
+        viewmat = np.eye(4)
+        viewmat[:3] = np.asarray(image.cam_from_world().matrix())
+        views.append(View(image.name, torch.from_numpy(rgb.astype(np.float32) / 255.0),
+                          Camera(torch.tensor(viewmat, dtype=torch.float32), torch.tensor(K, dtype=torch.float32),
+                                 width, height), np.asarray(image.projection_center())))
+    return views
+
+
+def sparse_points(rec: pycolmap.Reconstruction) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 3) positions and (N, 3) colours in [0, 1] of the model's 3-D points."""
+    pts = rec.points3D
+    xyz = np.array([p.xyz for p in pts.values()], np.float32).reshape(-1, 3)
+    rgb = np.array([p.color for p in pts.values()], np.float32).reshape(-1, 3) / 255.0
+    return xyz, rgb
