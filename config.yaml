@@ -41,7 +41,7 @@ splat:
   densify:
     grad_threshold: 0.0002
     every: 50
-    max_gaussians: 200000
+    max_gaussians: 60000         # bounds time per step: 3000 steps at 256x192 in about 10 min on 2 cores
 
 world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity

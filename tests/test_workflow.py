@@ -43,3 +43,18 @@ def test_tiny_scene_through_cluster_submission_then_nothing_to_do(tmp_path):
     assert "features:" in (tmp_path / "results/synth_tiny/logs/sfm.log").read_text()
     again = _run(["-n", "--cores", "1", "results/synth_tiny/sfm.json"], tmp_path)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+
+
+@pytest.mark.workflow
+def test_changing_a_splat_parameter_reruns_only_the_splat_stage(tmp_path):
+    fast = tmp_path / "fast.yaml"
+    fast.write_text("splat: {iterations: 20, downscale: 4.0}\n")
+    first = _run(["--cores", "2", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
+                  "results/synth_tiny/splat.json"], tmp_path, timeout=900)
+    assert first.returncode == 0, first.stderr[-3000:]
+    assert (tmp_path / "results/synth_tiny/splat.ply").stat().st_size > 1000
+    fast.write_text("splat: {iterations: 25, downscale: 4.0}\n")
+    plan = _run(["-n", "--cores", "1", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
+                 "results/synth_tiny/splat.json"], tmp_path)
+    jobs = [line.split()[0] for line in plan.stdout.splitlines() if line.strip().endswith(" 1") and "total" not in line]
+    assert plan.returncode == 0 and jobs == ["splat"], plan.stdout[-2000:]

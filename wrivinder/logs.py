@@ -16,31 +16,30 @@ FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 def logging_to(path, level=logging.INFO):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    log = logging.getLogger("wrivinder")
+    root = logging.getLogger()
     sys.stderr.flush()
     saved_fd = os.dup(2)
     with open(path, "a", buffering=1) as log_file:
         os.dup2(log_file.fileno(), 2)  # pycolmap/glog and open3d write to fd 2
-        root = logging.getLogger()
         handler = logging.StreamHandler(log_file)
         handler.setFormatter(logging.Formatter(FORMAT))
         root.addHandler(handler)
         root.setLevel(level)
+        failure = None
         try:
-            yield logging.getLogger("wrivinder")
+            yield log
         except (InputError, StageError) as err:
-            logging.getLogger("wrivinder").error("%s", err)
-            _restore(saved_fd, root, handler)
-            print(f"wrivinder error: {err}", file=sys.stderr)
-            raise SystemExit(1) from err
+            log.error("%s", err)
+            failure = err
         except BaseException:
-            logging.getLogger("wrivinder").exception("stage failed")
+            log.exception("stage failed")
             raise
         finally:
-            _restore(saved_fd, root, handler)
-
-
-def _restore(saved_fd, root, handler):
-    if handler in root.handlers:
-        sys.stderr.flush()
-        os.dup2(saved_fd, 2)
-        root.removeHandler(handler)
+            sys.stderr.flush()
+            os.dup2(saved_fd, 2)
+            os.close(saved_fd)
+            root.removeHandler(handler)
+    if failure is not None:
+        print(f"wrivinder error: {failure}", file=sys.stderr)
+        raise SystemExit(1) from failure

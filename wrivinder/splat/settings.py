@@ -13,7 +13,7 @@ class DensifySettings:
     dense_frac: float = 0.01  # clone below this fraction of the scene extent, split above
     prune_opacity: float = 0.005
     prune_scale_frac: float = 0.1
-    max_gaussians: int = 200_000
+    max_gaussians: int = 60_000
 
 
 @dataclass(frozen=True)
