@@ -7,7 +7,6 @@ Appends records (with the machine) to benchmarks/results/rasterizer_speed.jsonl.
 import argparse
 import datetime
 import json
-import math
 import os
 import platform
 import sys

@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from wrivinder.splat import kernels
-from wrivinder.splat.rasterize import Camera, _Composite, project, rasterize
+from wrivinder.splat.rasterize import Camera, project, rasterize
 
 W, H = 40, 28
 

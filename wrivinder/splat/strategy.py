@@ -11,9 +11,11 @@ from .rasterize import quat_to_rotmat
 from .settings import DensifySettings
 
 
-def replace_params(params: dict, optimizer, param_fn, state_fn) -> None:
-    """Swap every tensor for ``param_fn(name, old)`` and carry Adam's moments by ``state_fn``."""
-    for name, old in list(params.items()):
+def replace_params(params: dict, optimizer, param_fn, state_fn, names=None) -> None:
+    """Swap each named tensor (default: all) for ``param_fn(name, old)`` and carry Adam's
+    moments by ``state_fn``."""
+    for name in names or list(params):
+        old = params[name]
         group = next(g for g in optimizer.param_groups if g["name"] == name)
         state = optimizer.state.pop(old, None)
         new = torch.nn.Parameter(param_fn(name, old.detach()))
@@ -88,13 +90,7 @@ class DensifyStrategy:
         self._reset_stats(len(params["means"]))
 
     def _reset_opacity(self, params, optimizer):
+        """Cap opacities at 0.01 and forget their moments, so floaters must earn opacity again."""
         cap = torch.logit(torch.tensor(0.01))
-        replace_params(params, optimizer,
-                       lambda name, p: torch.minimum(p, cap) if name == "logit_opacities" else p,
-                       lambda st: st)
-        for name in ("logit_opacities",):
-            group = next(g for g in optimizer.param_groups if g["name"] == name)
-            state = optimizer.state.get(group["params"][0])
-            if state:
-                state["exp_avg"].zero_()
-                state["exp_avg_sq"].zero_()
+        replace_params(params, optimizer, lambda name, p: torch.minimum(p, cap), torch.zeros_like,
+                       names=["logit_opacities"])

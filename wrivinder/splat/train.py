@@ -10,7 +10,6 @@ import math
 import resource
 import time
 from dataclasses import asdict
-from pathlib import Path
 
 import numpy as np
 import torch

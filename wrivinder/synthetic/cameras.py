@@ -13,10 +13,6 @@ class PinholeCamera:
     height: int
     focal_px: float
 
-    @property
-    def K(self) -> np.ndarray:
-        return np.array([[self.focal_px, 0, self.width / 2], [0, self.focal_px, self.height / 2], [0, 0, 1.0]])
-
     def rays(self, R: np.ndarray, C: np.ndarray, supersample: int = 1):
         """Unit world directions through pixel sub-samples (row-major), and the angular pixel size."""
         n = supersample

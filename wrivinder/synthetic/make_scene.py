@@ -3,7 +3,6 @@
 import logging
 import time
 from dataclasses import asdict
-from pathlib import Path
 
 import numpy as np
 import pandas as pd

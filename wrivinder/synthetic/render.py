@@ -48,7 +48,7 @@ class World:
         return {"t": hit["t_hit"].numpy(), "prim": hit["primitive_ids"].numpy().astype(np.int64),
                 "normal": hit["primitive_normals"].numpy()}
 
-    def _albedo(self, view, points, normals, prim, footprint):
+    def _albedo(self, view, points, prim, footprint):
         geo = self.geometry[view]
         mat = geo.material[prim]
         out = geo.rgb[prim].copy()
@@ -99,7 +99,7 @@ class World:
         cos = np.sum(normal * d, axis=1)
         normal[cos > 0] *= -1
         points = origins[ok] + t[:, None] * d
-        albedo = self._albedo(view, points, normal, prim, footprint_of_t(t, np.abs(cos)))
+        albedo = self._albedo(view, points, prim, footprint_of_t(t, np.abs(cos)))
         sun = lighting.sun_dir.astype(np.float32)
         lambert = np.clip(normal @ sun, 0, 1)
         if lighting.shadows:
