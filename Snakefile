@@ -16,6 +16,7 @@ include: "rules/synthetic.smk"
 include: "rules/scene.smk"
 include: "rules/sfm.smk"
 include: "rules/splat.smk"
+include: "rules/zenith.smk"
 
 
 localrules:

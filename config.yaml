@@ -43,6 +43,17 @@ splat:
     every: 50
     max_gaussians: 60000         # bounds time per step: 3000 steps at 256x192 in about 10 min on 2 cores
 
+zenith:
+  pixel_gsd_fraction: 0.5      # zenith pixel = half the satellite's ground sampling distance
+  default_pixel_m: 0.1         # scenes without a satellite tile
+  ground_band_frac: 0.35       # render splats within 0.35 x camera height of the ground plane
+
+metric:
+  backend: camera_height       # camera_height | known (a monocular-depth backend is not built yet)
+  camera_height_m: 1.65        # ground photos are taken 1.4-1.9 m up
+  height_tolerance: 0.25
+  known_metres_per_unit: null  # with backend: known
+
 world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity
 

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: wrivinder workflow configuration (config.yaml)
 type: object
 additionalProperties: false
-required: [scenes_dir, synthetic_dir, default_scene, seed, sfm, splat, world2model, scenes]
+required: [scenes_dir, synthetic_dir, default_scene, seed, sfm, splat, zenith, metric, world2model, scenes]
 properties:
   scenes_dir: {type: string}
   synthetic_dir: {type: string}
@@ -55,6 +55,22 @@ properties:
           prune_opacity: {type: number, minimum: 0, maximum: 1}
           prune_scale_frac: {type: number, exclusiveMinimum: 0}
           max_gaussians: {type: integer, minimum: 1}
+  zenith:
+    type: object
+    additionalProperties: false
+    properties:
+      pixel_gsd_fraction: {type: number, exclusiveMinimum: 0, maximum: 2}
+      default_pixel_m: {type: number, exclusiveMinimum: 0}
+      ground_band_frac: {type: number, exclusiveMinimum: 0}
+      max_pixels: {type: integer, minimum: 64}
+  metric:
+    type: object
+    additionalProperties: false
+    properties:
+      backend: {enum: [camera_height, known]}
+      camera_height_m: {type: number, exclusiveMinimum: 0}
+      height_tolerance: {type: number, exclusiveMinimum: 0}
+      known_metres_per_unit: {type: [number, "null"], exclusiveMinimum: 0}
   world2model:
     type: object
     additionalProperties: false

@@ -34,3 +34,15 @@ def tiny_sfm(tmp_path_factory, tiny_scene, config):
     out = tmp_path_factory.mktemp("results")
     report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(**sfm_settings(config)))
     return out, report
+
+
+@pytest.fixture(scope="session")
+def tiny_splat(tmp_path_factory, tiny_sfm, tiny_scene):
+    """A short splat training on the tiny scene (enough for the zenith stage to have splats)."""
+    from wrivinder.splat.settings import SplatSettings
+    from wrivinder.splat.train import train_splats
+
+    out, _ = tiny_sfm
+    train_splats(out / "sparse", tiny_scene / "images", out / "splat.ply", out / "splat.json",
+                 SplatSettings(iterations=60, downscale=4.0))
+    return out

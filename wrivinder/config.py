@@ -10,6 +10,7 @@ from .scene import LAYOUT_HELP, SceneLayout
 from .sfm.settings import SfmSettings
 from .splat.settings import DensifySettings, SplatSettings
 from .synthetic.settings import SyntheticSettings
+from .zenith.settings import MetricSettings, ZenithSettings
 
 
 class SceneNotFound(InputError):
@@ -88,3 +89,12 @@ def splat_settings_from(values: dict) -> SplatSettings:
     values = dict(values)
     densify = values.pop("densify", {})
     return _pick(SplatSettings, values, densify=_pick(DensifySettings, densify))
+
+
+def zenith_settings(config: dict) -> dict:
+    return vars(_pick(ZenithSettings, config["zenith"], seed=config["seed"],
+                      camera_height_m=config["metric"]["camera_height_m"]))
+
+
+def metric_settings(config: dict) -> dict:
+    return vars(_pick(MetricSettings, config["metric"]))

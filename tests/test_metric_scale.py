@@ -1,0 +1,23 @@
+import numpy as np
+import pytest
+
+from wrivinder.metric.scale import scale_from_camera_heights, scale_from_known
+
+
+def test_camera_height_prior_with_outliers():
+    rng = np.random.default_rng(0)
+    heights_m = rng.uniform(1.45, 1.85, 60)
+    heights_m[:5] = [0.2, 4.0, 3.5, 0.1, 6.0]  # on steps, on a wall, bad poses
+    units_per_metre = 0.42
+    est = scale_from_camera_heights(heights_m * units_per_metre, prior_m=1.65)
+    assert est.inliers == 55 and est.total == 60
+    assert est.metres_per_unit == pytest.approx(1 / units_per_metre, rel=0.03)
+
+
+def test_known_scale_and_distance():
+    assert scale_from_known(2.5).metres_per_unit == 2.5
+    assert scale_from_known(distance_m=10.0, distance_units=4.0).metres_per_unit == 2.5
+    with pytest.raises(ValueError):
+        scale_from_known()
+    with pytest.raises(ValueError, match="camera-height prior"):
+        scale_from_camera_heights([1.0, -1.0], 1.65)

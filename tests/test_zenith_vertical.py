@@ -1,0 +1,62 @@
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from wrivinder.zenith.vertical import camera_up_prior, find_vertical, joint_plane_vertical, pca_vertical
+
+
+def _world(seed=0, tilt_deg=25.0, outliers=300):
+    """Ground plane z=0 with 2000 points, walls and clutter, 40 upright cameras 1.7 m up,
+    all turned by a random rotation (the model frame)."""
+    rng = np.random.default_rng(seed)
+    ground = np.c_[rng.uniform(-15, 15, (2000, 2)), rng.normal(0, 0.01, 2000)]
+    clutter = np.c_[rng.uniform(-15, 15, (outliers, 2)), rng.uniform(0.3, 8, outliers)]
+    wall = np.c_[rng.uniform(-15, 15, 500), np.full(500, 12.0), rng.uniform(0, 6, 500)]
+    a = np.linspace(0, np.pi, 40)
+    centres = np.c_[9 * np.cos(a), 9 * np.sin(a) - 3, rng.uniform(1.4, 1.9, 40)]
+    R_cw = []
+    for c in centres:  # look at the origin, level
+        f = -c / np.linalg.norm(c)
+        f[2] = -0.15
+        f /= np.linalg.norm(f)
+        r = np.cross(f, [0, 0, 1.0])
+        r /= np.linalg.norm(r)
+        R_cw.append(np.stack([r, np.cross(f, r), f]))
+    turn = Rotation.from_euler("xyz", [tilt_deg, -40, 70], degrees=True).as_matrix()
+    s = 0.37  # model units per metre
+    to_model = lambda p: s * p @ turn.T  # noqa: E731
+    return (to_model(np.vstack([ground, clutter, wall])), to_model(centres), np.array(R_cw) @ turn.T,
+            turn @ [0, 0, 1.0], 2000, s)
+
+
+def _angle(a, b):
+    return np.degrees(np.arccos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1)))
+
+
+def test_camera_up_prior_is_the_true_up_for_level_photos():
+    _, _, R, up, _, _ = _world()
+    assert _angle(camera_up_prior(R), up) < 9.0  # photos tilted down 8.5 deg: the prior is that close
+
+
+def test_pca_sign_rule_points_towards_the_cameras():
+    points, centres, _, up, n_ground, _ = _world()
+    v, _ = pca_vertical(points[:n_ground], centres, -up)  # even a hint that is upside down...
+    v_right, _ = pca_vertical(points[:n_ground], centres, up)
+    assert _angle(v_right, up) < 2.0 and _angle(-v, up) < 2.0  # ...only flips the sign it is given
+
+
+def test_joint_plane_fit_with_outliers_recovers_the_vertical_and_the_ground():
+    points, centres, R, up, n_ground, scale = _world()
+    v = find_vertical(points, centres, R, np.random.default_rng(1))
+    assert _angle(v.up, up) < 0.3
+    assert v.ground_mask[:n_ground].mean() > 0.95 and v.ground_mask[n_ground:].mean() < 0.05
+    np.testing.assert_allclose(np.median(v.camera_heights) / scale, 1.65, atol=0.05)
+    assert v.method in v.candidates and set(v.conditioning) == {"pca", "joint_planes"}
+    jp, _ = joint_plane_vertical(points[:n_ground], centres, up)
+    assert _angle(jp, up) < 0.3
+
+
+def test_no_ground_below_the_cameras_is_an_error():
+    points, centres, R, up, _, _ = _world()
+    with pytest.raises(ValueError, match="below the cameras"):
+        find_vertical(points[:5], centres, R, np.random.default_rng(0))

@@ -1,0 +1,8 @@
+"""Rule metric: zenith.json (+ satellite) -> footprint.json."""
+from wrivinder.logs import logging_to
+from wrivinder.metric.footprint import run_metric
+from wrivinder.zenith.settings import MetricSettings
+
+with logging_to(snakemake.log[0]):
+    run_metric(snakemake.input.zenith, snakemake.input.zenith_png, snakemake.input.satellite or None,
+               snakemake.output[0], MetricSettings(**snakemake.params.settings))

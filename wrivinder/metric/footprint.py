@@ -1,0 +1,53 @@
+"""The metric stage: scale the zenith view to metres and express its footprint in
+satellite pixels (ground sampling distance measured on the ellipsoid, so EPSG:3857
+tiles away from the equator come out right)."""
+
+import logging
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ..io import read_json, write_json
+from ..scene import load_satellite
+from ..zenith.frame import ZenithFrame
+from ..zenith.settings import MetricSettings
+from .scale import scale_from_camera_heights, scale_from_known
+
+log = logging.getLogger(__name__)
+
+
+def estimate_scale(zenith: dict, settings: MetricSettings):
+    if settings.backend == "known":
+        return scale_from_known(settings.known_metres_per_unit)
+    heights = np.asarray(zenith["camera_heights_units"], float)
+    return scale_from_camera_heights(heights, settings.camera_height_m, settings.height_tolerance)
+
+
+def coverage_box(alpha: np.ndarray, threshold: float = 0.5):
+    """Oriented (here axis-aligned in the zenith frame) box of the covered pixels: x0, y0, x1, y1."""
+    ys, xs = np.nonzero(alpha > threshold)
+    if xs.size == 0:
+        return None
+    return [int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1]
+
+
+def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: MetricSettings) -> dict:
+    zenith = read_json(zenith_json)
+    frame = ZenithFrame.from_dict(zenith["zenith"])
+    scale = estimate_scale(zenith, settings)
+    metres_per_px = frame.units_per_pixel * scale.metres_per_unit
+    alpha = cv2.imread(str(zenith_png), cv2.IMREAD_UNCHANGED)[..., 3].astype(np.float32) / 255
+    box = coverage_box(alpha)
+    report = {"scale": scale.as_dict(), "metres_per_zenith_px": metres_per_px,
+              "W_m": frame.width * metres_per_px, "H_m": frame.height * metres_per_px,
+              "covered_box_px": box,
+              "covered_W_m": None if box is None else (box[2] - box[0]) * metres_per_px,
+              "covered_H_m": None if box is None else (box[3] - box[1]) * metres_per_px}
+    if satellite is not None and Path(satellite).is_file():
+        gsd = load_satellite(satellite).grid.ground_sampling_distance_m()
+        report.update(satellite_gsd_m=list(gsd), W_px=report["W_m"] / gsd[0], H_px=report["H_m"] / gsd[1])
+    write_json(footprint_out, report)
+    log.info("metric: %.4g m per model unit (%s), zenith %.1f x %.1f m", scale.metres_per_unit, scale.method,
+             report["W_m"], report["H_m"])
+    return report

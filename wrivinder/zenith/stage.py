@@ -1,0 +1,92 @@
+"""The zenith stage: vertical and ground from the SfM model, then the splats rendered
+straight down (RGBA, alpha = coverage) and the sparse points in the same view."""
+
+import logging
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+import torch
+
+from ..io import atomic_path, write_json
+from ..metric.scale import scale_from_camera_heights
+from ..scene import load_satellite
+from ..splat.ply import read_ply
+from ..splat.rasterize import Camera, rasterize
+from ..splat.sh import sh_to_rgb
+from ..splat.views import load_reconstruction, sparse_points
+from .frame import make_frame
+from .settings import ZenithSettings
+from .vertical import find_vertical
+
+log = logging.getLogger(__name__)
+
+
+def _write_png(path, rgba):
+    with atomic_path(path) as tmp:  # the temporary keeps the .png suffix cv2 needs
+        if not cv2.imwrite(str(tmp), cv2.cvtColor(rgba, cv2.COLOR_RGBA2BGRA)):
+            raise OSError(f"could not write {path}")
+
+
+def render_points(frame, points, colours) -> np.ndarray:
+    pix = frame.model_to_pixel(points)
+    img = np.zeros((frame.height, frame.width, 4), np.uint8)
+    for (c, r, _), rgb in zip(pix[np.argsort(pix[:, 2])], colours[np.argsort(pix[:, 2])]):
+        if 0 <= c < frame.width and 0 <= r < frame.height:
+            cv2.circle(img, (int(c), int(r)), 1, tuple(int(v) for v in rgb) + (255,), -1)
+    return img
+
+
+def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_out, settings: ZenithSettings) -> dict:
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(settings.seed)
+    rec = load_reconstruction(sparse_dir)
+    xyz, rgb = sparse_points(rec)
+    ids = sorted(rec.reg_image_ids())
+    R = np.array([rec.image(i).cam_from_world().rotation.matrix() for i in ids])
+    centres = np.array([rec.image(i).projection_center() for i in ids])
+    vertical = find_vertical(xyz, centres, R, rng)
+    provisional = scale_from_camera_heights(vertical.camera_heights, settings.camera_height_m)
+    pixel_m = settings.default_pixel_m
+    if satellite is not None and Path(satellite).is_file():
+        pixel_m = settings.pixel_gsd_fraction * float(np.mean(load_satellite(satellite).grid.ground_sampling_distance_m()))
+    frame = make_frame(vertical.up, vertical.ground_offset, xyz[vertical.ground_mask], centres,
+                       pixel_m / provisional.metres_per_unit)
+    if max(frame.width, frame.height) > settings.max_pixels:
+        factor = max(frame.width, frame.height) / settings.max_pixels
+        frame = make_frame(vertical.up, vertical.ground_offset, xyz[vertical.ground_mask], centres,
+                           frame.units_per_pixel * factor)
+    cam_height = float(np.median(vertical.camera_heights))
+    cloud = read_ply(splat_ply)
+    height = frame.model_to_pixel(cloud.means)[:, 2]
+    keep = np.abs(height) < settings.ground_band_frac * cam_height
+    viewmat, K = frame.viewmat_and_K(eye_height=10 * cam_height)
+    camera = Camera(torch.tensor(viewmat, dtype=torch.float32), torch.tensor(K, dtype=torch.float32),
+                    frame.width, frame.height, "ortho")
+    means = torch.tensor(cloud.means[keep])
+    down = torch.tensor(-vertical.up, dtype=torch.float32).expand(len(means), 3)
+    with torch.no_grad():
+        degree = int(round(cloud.sh.shape[1] ** 0.5)) - 1
+        colours = sh_to_rgb(torch.tensor(cloud.sh[keep]), down, degree)
+        out_rgb, alpha, _, _ = rasterize(means, torch.tensor(cloud.quats[keep]), torch.tensor(cloud.log_scales[keep]),
+                                         torch.tensor(cloud.logit_opacities[keep]), colours, camera)
+    rgba = np.dstack([np.clip(out_rgb.numpy() / np.maximum(alpha.numpy(), 1e-6)[..., None], 0, 1) * 255,
+                      alpha.numpy() * 255]).astype(np.uint8)
+    _write_png(png_out, rgba)
+    _write_png(points_png_out, render_points(frame, xyz, (rgb * 255).astype(np.uint8)))
+    report = {"vertical": {"up_model": vertical.up, "method": vertical.method, "conditioning": vertical.conditioning,
+                           "candidates": vertical.candidates,
+                           "why": "the candidate whose smallest/middle eigenvalue ratio is lower is better defined"},
+              "ground_plane": {"normal_model": vertical.up, "offset_model": vertical.ground_offset,
+                               "points": int(vertical.ground_mask.sum()), "of_points": len(xyz)},
+              "zenith": frame.as_dict(), "camera_height_median_units": cam_height,
+              "camera_heights_units": vertical.camera_heights,
+              "provisional_scale": provisional.as_dict(), "pixel_m_target": pixel_m,
+              "rendered_gaussians": int(keep.sum()), "of_gaussians": len(cloud),
+              "ground_band_units": settings.ground_band_frac * cam_height,
+              "coverage": float((alpha.numpy() > 0.5).mean()), "seconds": time.perf_counter() - t0}
+    write_json(json_out, report)
+    log.info("zenith: up by %s, %d ground points, %dx%d px at %.3g m, %d Gaussians rendered", vertical.method,
+             vertical.ground_mask.sum(), frame.width, frame.height, pixel_m, keep.sum())
+    return report

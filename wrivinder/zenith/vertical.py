@@ -1,0 +1,103 @@
+"""Which way is up, and which SfM points are ground, with no learned model.
+
+Photos are taken upright from 1.4-2 m above the ground, so (1) the cameras' own image-up
+vectors give a first vertical, (2) the ground is a plane below every camera at about the
+same height, and (3) the camera centres lie on a second plane parallel to it. The
+paper's PCA rule (smallest-variance axis of ground points and camera centres, sign from
+the cameras) and a joint fit of the two parallel planes are both computed; the one with
+the clearer smallest eigenvalue (better conditioned) is used, and both are reported."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Vertical:
+    up: np.ndarray  # unit vector in the model frame
+    method: str  # "pca" or "joint_planes"
+    conditioning: dict  # method -> smallest / middle eigenvalue (smaller = better defined)
+    candidates: dict  # method -> up vector
+    ground_offset: float  # up . x of the ground plane
+    camera_heights: np.ndarray  # per camera, model units above the ground plane
+    ground_mask: np.ndarray  # (N,) bool over the SfM points
+
+
+def camera_up_prior(R_cam_from_world: np.ndarray) -> np.ndarray:
+    """Mean image-up direction (-y of each camera) in the world; photos are mostly upright."""
+    ups = -R_cam_from_world[:, 1, :]
+    mean = ups.mean(0)
+    return mean / np.linalg.norm(mean)
+
+
+def _eig(scatter):
+    values, vectors = np.linalg.eigh(scatter)
+    return values, vectors  # ascending
+
+
+def _orient(normal, up_hint):
+    return normal if normal @ up_hint >= 0 else -normal
+
+
+def pca_vertical(ground, centres, up_hint):
+    pts = np.vstack([ground, centres])
+    values, vectors = _eig(np.cov((pts - pts.mean(0)).T))
+    return _orient(vectors[:, 0], up_hint), values[0] / max(values[1], 1e-12)
+
+
+def joint_plane_vertical(ground, centres, up_hint):
+    """Normal shared by the ground plane and the (parallel) plane of the camera centres."""
+    scatter = ((ground - ground.mean(0)).T @ (ground - ground.mean(0))
+               + (centres - centres.mean(0)).T @ (centres - centres.mean(0)))
+    values, vectors = _eig(scatter / (len(ground) + len(centres)))
+    return _orient(vectors[:, 0], up_hint), values[0] / max(values[1], 1e-12)
+
+
+def _ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_deg=30.0):
+    """Plane with the most inliers among ``points`` whose normal is within ``max_tilt_deg`` of the hint."""
+    best, best_count = None, -1
+    cos_max = np.cos(np.radians(max_tilt_deg))
+    for _ in range(iterations):
+        sample = points[rng.choice(len(points), 3, replace=False)]
+        n = np.cross(sample[1] - sample[0], sample[2] - sample[0])
+        norm = np.linalg.norm(n)
+        if norm < 1e-12:
+            continue
+        n = _orient(n / norm, normal_hint)
+        if n @ normal_hint < cos_max:
+            continue
+        count = int(np.sum(np.abs((points - sample[0]) @ n) < threshold))
+        if count > best_count:
+            best, best_count = (n, float(n @ sample[0])), count
+    return best
+
+
+def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refine=3) -> Vertical:
+    """Ground plane and vertical from SfM points and camera poses (model units throughout)."""
+    hint = camera_up_prior(R_cam_from_world)
+    # ground candidates: points below the cameras, within a generous band
+    spread = np.median(np.linalg.norm(centres - np.median(centres, 0), axis=1)) + 1e-9
+    heights = (points - centres.mean(0)) @ hint
+    below = points[(heights < 0) & (heights > -3 * spread)]
+    if len(below) < 10:
+        raise ValueError(f"only {len(below)} SfM points lie below the cameras; no ground plane to find")
+    # the camera height is about 1/10 of the camera spread in typical captures; refine below
+    cam_height = max(float(np.median(-heights[heights < 0])), 1e-6)
+    plane = _ransac_plane(below, hint, inlier_frac * cam_height, rng)
+    if plane is None:
+        raise ValueError("no near-horizontal plane found below the cameras")
+    up, offset = plane
+    for _ in range(refine):
+        cam_height = float(np.median(centres @ up - offset))
+        mask = np.abs(points @ up - offset) < inlier_frac * cam_height
+        ground = points[mask]
+        cands = {}
+        cond = {}
+        cands["pca"], cond["pca"] = pca_vertical(ground, centres, up)
+        cands["joint_planes"], cond["joint_planes"] = joint_plane_vertical(ground, centres, up)
+        method = min(cond, key=cond.get)
+        up = cands[method]
+        offset = float(np.median(ground @ up))
+    heights = centres @ up - offset
+    mask = np.abs(points @ up - offset) < inlier_frac * float(np.median(heights))
+    return Vertical(up, method, cond, cands, offset, heights, mask)
