@@ -26,4 +26,4 @@ localrules:
 rule demo:
     """The README's main job: the default scene through the stages that exist so far."""
     input:
-        f"results/{config['default_scene']}/splat.json",
+        f"results/{config['default_scene']}/footprint.json",
