@@ -11,6 +11,7 @@ import resource
 import time
 from dataclasses import asdict
 
+import numba
 import numpy as np
 import torch
 from scipy.spatial import cKDTree
@@ -65,6 +66,7 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     t0 = time.perf_counter()
     torch.manual_seed(settings.seed)
     torch.set_num_threads(settings.threads)
+    numba.set_num_threads(min(settings.threads, numba.config.NUMBA_NUM_THREADS))  # stay within the rule's threads
     rng = np.random.default_rng(settings.seed)
     rec = load_reconstruction(sparse_dir)
     views = load_views(rec, images_dir, settings.downscale)
