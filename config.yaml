@@ -32,7 +32,7 @@ sfm:
   min_registered_fraction: 0.5 # a largest model with fewer photos is an error, not a silent bad model
 
 splat:
-  iterations: 3000
+  iterations: 2500             # about 9 min for 80 photos on 2 cores
   downscale: 4.0               # train at photo size / 4 (256x192 for 1024x768 photos)
   sh_degree: 3
   holdout_every: 8             # every 8th photo is held out for the PSNR/SSIM report

@@ -18,7 +18,7 @@ class DensifySettings:
 
 @dataclass(frozen=True)
 class SplatSettings:
-    iterations: int = 3000
+    iterations: int = 2500
     downscale: float = 4.0  # training resolution = photo size / downscale
     sh_degree: int = 3  # reached a third of the way through the run, one degree at a time
     holdout_every: int = 8
