@@ -29,6 +29,12 @@ from wrivinder.io import read_json  # noqa: E402
 from wrivinder.world2model import camera_centres, world2model  # noqa: E402
 
 
+def scene_dir(config: dict, scene: str) -> Path:
+    """The scene folder as the workflow sees it when run from the repository root."""
+    root = scene_root(config, scene, REPO)
+    return root if root.is_absolute() else REPO / root
+
+
 def machine() -> dict:
     cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
                 if line.startswith("model name")), platform.processor())
@@ -50,8 +56,7 @@ def main():
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(args.cores), target], cwd=REPO, check=True)
         report = read_json(REPO / target)
         rec = pycolmap.Reconstruction(REPO / "results" / scene / "sparse")
-        gt, gt_source = scene_ground_truth(scene_root(config, scene, REPO) if "root" in config["scenes"].get(scene, {})
-                                           else REPO / scene_root(config, scene))
+        gt, gt_source = scene_ground_truth(scene_dir(config, scene))
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,
                   "machine": machine(), "command": f"python benchmarks/sfm_benchmark.py {scene}",
                   **{k: report[k] for k in ("images_given", "images_registered", "registered_fraction", "points",

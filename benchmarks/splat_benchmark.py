@@ -26,8 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "benchmarks"))
 
-from sfm_benchmark import machine  # noqa: E402
-from wrivinder.config import scene_root  # noqa: E402
+from sfm_benchmark import machine, scene_dir  # noqa: E402
 from wrivinder.geodesy import LocalFrame  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.io import read_json  # noqa: E402
@@ -39,7 +38,7 @@ from wrivinder.world2model import camera_centres, world2model  # noqa: E402
 
 
 def zenith_vs_satellite(scene, config, gsd_m, out_png, half_m=25.0):
-    root = REPO / scene_root(config, scene)
+    root = scene_dir(config, scene)
     rec = pycolmap.Reconstruction(REPO / "results" / scene / "sparse")
     gt, _ = scene_ground_truth(root)
     w2m = world2model(camera_centres(rec), gt, len(gt), 1.0)

@@ -22,8 +22,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "benchmarks"))
 
-from sfm_benchmark import machine  # noqa: E402
-from wrivinder.config import scene_root  # noqa: E402
+from sfm_benchmark import machine, scene_dir  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.metric.scale import scale_from_camera_heights  # noqa: E402
 from wrivinder.scene import load_satellite  # noqa: E402
@@ -69,8 +68,7 @@ def side_by_side(scene, root, gt, truth) -> str:
 def main():
     config = yaml.safe_load((REPO / "config.yaml").read_text())
     for scene in sys.argv[1:]:
-        entry = config["scenes"].get(scene, {})
-        root = scene_root(config, scene, REPO) if "root" in entry else REPO / scene_root(config, scene)
+        root = scene_dir(config, scene)
         rec = pycolmap.Reconstruction(REPO / "results" / scene / "sparse")
         gt, gt_source = scene_ground_truth(root)
         truth = world2model(camera_centres(rec), gt, len(gt), config["world2model"]["ransac_max_error_m"]).similarity
