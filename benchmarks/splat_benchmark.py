@@ -65,14 +65,11 @@ def zenith_vs_satellite(scene, config, gsd_m, out_png, half_m=25.0):
         rgb, alpha, _, _ = rasterize(means, torch.tensor(cloud.quats), log_scales, torch.tensor(cloud.logit_opacities),
                                      colors, cam, background=torch.ones(3))
     render = (rgb.clamp(0, 1).numpy() * 255).astype(np.uint8)
-    sat = load_satellite(root / "satellite.tif")
     xs = centre[0] + (np.arange(n) + 0.5 - n / 2) * gsd_m
     ys = centre[1] - (np.arange(n) + 0.5 - n / 2) * gsd_m
     gx, gy = np.meshgrid(xs, ys)
     lat, lon, _ = frame.to_wgs84(np.c_[gx.ravel(), gy.ravel(), np.zeros(gx.size)])
-    col, row = sat.grid.lonlat_to_pixel(lon, lat)
-    crop = cv2.remap(sat.rgb, (col - 0.5).reshape(n, n).astype(np.float32), (row - 0.5).reshape(n, n).astype(np.float32),
-                     cv2.INTER_LINEAR)
+    crop = load_satellite(root / "satellite.tif").sample(lon, lat).reshape(n, n, 3)
     side = np.concatenate([render, np.full((n, 8, 3), 255, np.uint8), crop], 1)
     cv2.imwrite(str(out_png), cv2.cvtColor(side, cv2.COLOR_RGB2BGR))
     return float(alpha.mean())

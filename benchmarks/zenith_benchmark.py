@@ -27,7 +27,7 @@ from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.metric.scale import scale_from_camera_heights  # noqa: E402
 from wrivinder.scene import load_satellite  # noqa: E402
 from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
-from wrivinder.splat.views import sparse_points  # noqa: E402
+from wrivinder.splat.views import camera_poses, sparse_points  # noqa: E402
 from wrivinder.world2model import camera_centres, world2model  # noqa: E402
 from wrivinder.geodesy import LocalFrame  # noqa: E402
 from wrivinder.zenith.vertical import camera_up_prior, find_vertical  # noqa: E402
@@ -51,10 +51,7 @@ def side_by_side(scene, root, gt, truth) -> str:
     model = frame.pixel_to_model(np.c_[cols.ravel(), rows.ravel()])
     local = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
     lat, lon, _ = local.to_wgs84(truth.apply(model))
-    sat = load_satellite(root / "satellite.tif")
-    c, r = sat.grid.lonlat_to_pixel(lon, lat)
-    crop = cv2.remap(sat.rgb, (c - 0.5).reshape(rows.shape).astype(np.float32),
-                     (r - 0.5).reshape(rows.shape).astype(np.float32), cv2.INTER_LINEAR)
+    crop = load_satellite(root / "satellite.tif").sample(lon, lat).reshape(rows.shape + (3,))
     rgba = cv2.cvtColor(cv2.imread(str(REPO / "results" / scene / "zenith.png"), cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
     a = rgba[..., 3:] / 255.0
     render = (rgba[..., :3] * a + 255 * (1 - a)).astype(np.uint8)
@@ -74,9 +71,7 @@ def main():
         truth = world2model(camera_centres(rec), gt, len(gt), config["world2model"]["ransac_max_error_m"]).similarity
         true_up = truth.rotation.T @ np.array([0.0, 0.0, 1.0])
         xyz, _ = sparse_points(rec)
-        ids = sorted(rec.reg_image_ids())
-        R = np.array([rec.image(i).cam_from_world().rotation.matrix() for i in ids])
-        centres = np.array([rec.image(i).projection_center() for i in ids])
+        R, centres = camera_poses(rec)
         v = find_vertical(xyz, centres, R, np.random.default_rng(config["seed"]))
         scale = scale_from_camera_heights(v.camera_heights, config["metric"]["camera_height_m"],
                                           config["metric"]["height_tolerance"])

@@ -103,3 +103,13 @@ def test_valid_synthetic_scene_passes(tiny_scene, tmp_path):
     (broken / "satellite.tif").unlink()
     with pytest.raises(InputError, match="satellite tile not found"):
         validate_scene(broken, 3)
+
+
+def test_satellite_sample_reads_the_pixel_under_a_lonlat(tmp_path):
+    _tiff(tmp_path / "satellite.tif", size=200)
+    sat = load_satellite(tmp_path / "satellite.tif")
+    sat.rgb[120, 30] = (200, 10, 60)
+    lon, lat = sat.grid.pixel_to_lonlat([30.5, 5.5], [120.5, 5.5])  # the centres of (row 120, col 30) and (5, 5)
+    np.testing.assert_array_equal(sat.sample(lon, lat), [[200, 10, 60], [100, 100, 100]])
+    many = sat.sample(np.full(40000, lon[1]), np.full(40000, lat[1]))  # more points than cv2.remap takes at once
+    assert many.shape == (40000, 3) and (many == 100).all()

@@ -20,6 +20,7 @@ from rasterio.errors import NotGeoreferencedWarning, RasterioIOError
 
 from .errors import InputError
 from .geodesy import GeoGrid
+from .sampling import sample_points
 
 IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png"}
 GT_COLUMNS = ["image", "lat", "lon", "alt"]
@@ -83,6 +84,11 @@ class Satellite:
     rgb: np.ndarray  # (H, W, 3) uint8
     grid: GeoGrid
     path: Path
+
+    def sample(self, lon, lat) -> np.ndarray:
+        """(N, 3) uint8 colours at WGS84 points, bilinear; black off the tile."""
+        col, row = self.grid.lonlat_to_pixel(np.ravel(lon), np.ravel(lat))
+        return sample_points(self.rgb, col - 0.5, row - 0.5)  # raster pixel centres sit at .5
 
 
 def _to_uint8(bands: np.ndarray, path) -> np.ndarray:

@@ -60,3 +60,11 @@ def sparse_points(rec: pycolmap.Reconstruction) -> tuple[np.ndarray, np.ndarray]
     xyz = np.array([p.xyz for p in pts.values()], np.float32).reshape(-1, 3)
     rgb = np.array([p.color for p in pts.values()], np.float32).reshape(-1, 3) / 255.0
     return xyz, rgb
+
+
+def camera_poses(rec: pycolmap.Reconstruction) -> tuple[np.ndarray, np.ndarray]:
+    """(M, 3, 3) camera-from-world rotations and (M, 3) centres of the registered images, by image id."""
+    ids = sorted(rec.reg_image_ids())
+    R = np.array([rec.image(i).cam_from_world().rotation.matrix() for i in ids]).reshape(-1, 3, 3)
+    centres = np.array([rec.image(i).projection_center() for i in ids]).reshape(-1, 3)
+    return R, centres

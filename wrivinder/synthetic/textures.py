@@ -8,7 +8,7 @@ range detailed (SIFT needs it) and the far range free of aliasing.
 import cv2
 import numpy as np
 
-REMAP_BLOCK = 1024  # cv2.remap wants 2-D maps below 32767 rows; points go in blocks of this width
+from ..sampling import sample_points
 
 
 def periodic_noise(size: int, rng: np.random.Generator, beta: float = 1.6, min_period_px: float = 2.0) -> np.ndarray:
@@ -76,13 +76,7 @@ class MipTexture:
             h, w = img.shape[:2]
             x = np.mod(x, w).astype(np.float32)
             y = np.mod(y, h).astype(np.float32)
-        n = x.size
-        rows = int(np.ceil(n / REMAP_BLOCK)) or 1
-        pad = rows * REMAP_BLOCK - n
-        xm = np.pad(x, (0, pad)).reshape(rows, REMAP_BLOCK)
-        ym = np.pad(y, (0, pad)).reshape(rows, REMAP_BLOCK)
-        out = cv2.remap(img, xm, ym, cv2.INTER_LINEAR, borderMode=self.border)
-        return out.reshape(rows * REMAP_BLOCK, -1)[:n]
+        return sample_points(img, x, y, self.border).reshape(x.size, -1)
 
     def sample(self, u, v, footprint_m) -> np.ndarray:
         """Trilinear sample at texel coords (u, v) for a pixel covering ``footprint_m`` metres."""

@@ -15,7 +15,7 @@ from ..scene import load_satellite
 from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
-from ..splat.views import load_reconstruction, sparse_points
+from ..splat.views import camera_poses, load_reconstruction, sparse_points
 from .frame import make_frame
 from .settings import ZenithSettings
 from .vertical import find_vertical
@@ -32,7 +32,8 @@ def _write_png(path, rgba):
 def render_points(frame, points, colours) -> np.ndarray:
     pix = frame.model_to_pixel(points)
     img = np.zeros((frame.height, frame.width, 4), np.uint8)
-    for (c, r, _), rgb in zip(pix[np.argsort(pix[:, 2])], colours[np.argsort(pix[:, 2])]):
+    low_first = np.argsort(pix[:, 2])  # higher points drawn over lower ones
+    for (c, r, _), rgb in zip(pix[low_first], colours[low_first]):
         if 0 <= c < frame.width and 0 <= r < frame.height:
             cv2.circle(img, (int(c), int(r)), 1, tuple(int(v) for v in rgb) + (255,), -1)
     return img
@@ -43,9 +44,7 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
     rng = np.random.default_rng(settings.seed)
     rec = load_reconstruction(sparse_dir)
     xyz, rgb = sparse_points(rec)
-    ids = sorted(rec.reg_image_ids())
-    R = np.array([rec.image(i).cam_from_world().rotation.matrix() for i in ids])
-    centres = np.array([rec.image(i).projection_center() for i in ids])
+    R, centres = camera_poses(rec)
     vertical = find_vertical(xyz, centres, R, rng)
     provisional = scale_from_camera_heights(vertical.camera_heights, settings.camera_height_m)
     pixel_m = settings.default_pixel_m
