@@ -32,7 +32,10 @@ def tiny_sfm(tmp_path_factory, tiny_scene, config):
     from wrivinder.sfm.settings import SfmSettings
 
     out = tmp_path_factory.mktemp("results")
-    report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(**sfm_settings(config)))
+    # one thread: pycolmap's multi-threaded mapping is not bit-reproducible, and the tiny
+    # scene's vertical then wanders by tenths of a degree around the 1-degree test bound
+    settings = SfmSettings(**{**sfm_settings(config), "threads": 1})
+    report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", settings)
     return out, report
 
 
