@@ -29,6 +29,13 @@ def _jsonable(value):
     return value
 
 
+def _default_mode(full: int) -> int:
+    """``full`` less the process umask: the mode a plain open() would have given."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return full & ~umask
+
+
 @contextmanager
 def atomic_path(path):
     """Yield a temporary sibling path; move it onto ``path`` only if the block succeeds."""
@@ -39,6 +46,7 @@ def atomic_path(path):
     tmp = Path(tmp)
     try:
         yield tmp
+        os.chmod(tmp, _default_mode(0o666))  # mkstemp makes owner-only files; outputs are to share
         os.replace(tmp, path)
     finally:
         if tmp.exists():
@@ -53,6 +61,7 @@ def atomic_dir(path):
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
     try:
         yield tmp
+        os.chmod(tmp, _default_mode(0o777))
         if path.exists():
             shutil.rmtree(path)
         os.replace(tmp, path)

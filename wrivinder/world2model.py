@@ -55,6 +55,7 @@ class World2ModelResult:
     inliers: int
     matched: int
     registered_fraction: float
+    frame: LocalFrame  # the metric frame the similarity maps into
 
     def as_dict(self) -> dict:
         return {"world2model_p67_m": self.p67_m, "inliers": self.inliers, "matched": self.matched,
@@ -75,7 +76,8 @@ def world2model(model_centres: dict, ground_truth: pd.DataFrame, images_given: i
     residuals = np.linalg.norm(sim.apply(src) - tgt, axis=1)
     fraction = len(model_centres) / images_given
     p67 = float(np.percentile(residuals, 67)) if fraction >= MIN_REGISTERED_FRACTION else float("nan")
-    return World2ModelResult(p67, dict(zip(gt["image"], residuals.tolist())), sim, int(inliers.sum()), len(gt), fraction)
+    return World2ModelResult(p67, dict(zip(gt["image"], residuals.tolist())), sim, int(inliers.sum()), len(gt), fraction,
+                            frame)
 
 
 def camera_centres(reconstruction: pycolmap.Reconstruction) -> dict:

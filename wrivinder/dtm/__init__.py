@@ -1,0 +1,1 @@
+"""Placing the zenith render on the satellite tile: the Deep Template Matcher and its NCC baseline."""

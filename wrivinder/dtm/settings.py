@@ -1,0 +1,37 @@
+"""Settings of the dtm stage (defaults; config.yaml overrides them)."""
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class NetworkSettings:
+    width: float = 0.5  # channel multiplier of ResNet-18 (1.0 = 64..512 channels)
+    stages: int = 2  # residual stages kept: 2 -> feature stride 8, 3 -> stride 16
+    embed_dim: int = 64  # 1x1 projection of the last stage, compared by masked cosine
+    weights: str | None = None  # local checkpoint (state_dict); random initialisation without
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    steps: int = 150
+    batch: int = 16
+    lr: float = 2e-3
+    margin_frac: float = 0.5  # candidate region = template + this x template size on each side
+    rotation_jitter_deg: float | None = None  # default: half the search's rotation step
+    scale_jitter: float | None = None  # default: half the search's scale step
+    degrade: bool = True  # blur, blobby jitter, colour shifts, holes: look like a splat render
+
+
+@dataclass(frozen=True)
+class DtmSettings:
+    backend: str = "ncc"  # ncc | ncc_intensity | ncc_gradient | dtm
+    work_gsd_m: float = 0.3  # matching resolution; the tile is resampled to it
+    rotations: int = 36  # search angles over the full turn (the zenith x axis knows no north)
+    scales: tuple = (0.9, 1.0, 1.1)  # x the metric stage's footprint scale
+    heatmap_stride_px: int = 4  # satellite-pixel grid of dtm_heatmap.npy
+    peaks: int = 5  # reported besides the best, each at least a template radius apart
+    prior: dict | None = None  # {lat, lon, radius_m}: search only there (default: the whole tile)
+    network: NetworkSettings = field(default_factory=NetworkSettings)
+    train: TrainSettings = field(default_factory=TrainSettings)
+    seed: int = 0
+    threads: int = 2

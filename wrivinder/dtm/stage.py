@@ -1,0 +1,95 @@
+"""The dtm stage: score every placement of the zenith render on the satellite tile (over
+rotations and a few scales), keep the best and the next peaks."""
+
+import logging
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+from tqdm import tqdm
+
+from ..errors import InputError, StageError
+from ..io import atomic_path, read_json, write_json
+from ..scene import load_satellite
+from .images import resample_tile
+from .ncc import MODES, ncc_score_maps
+from .peaks import confidence, find_peaks
+from .picture import heatmap_picture
+from .settings import DtmSettings
+from .window import apply_prior, pooled_heatmap
+
+log = logging.getLogger(__name__)
+
+
+def read_zenith_rgba(path) -> np.ndarray:
+    rgba = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if rgba is None or rgba.ndim != 3 or rgba.shape[2] != 4:
+        raise InputError(path, "zenith render is not a readable RGBA PNG")
+    return cv2.cvtColor(rgba, cv2.COLOR_BGRA2RGBA)
+
+
+def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
+    """Satellite pixels per zenith pixel from the metric stage's footprint."""
+    if "W_px" not in footprint:
+        raise InputError(path, "footprint has no satellite size (W_px, H_px): the metric stage ran without a tile")
+    return float(np.mean([footprint["W_px"] / zenith_size[0], footprint["H_px"] / zenith_size[1]]))
+
+
+def score_maps(backend, tile, rgba, base_scale, rotations, factors, settings: DtmSettings, progress):
+    if backend in MODES:
+        return ncc_score_maps(tile, rgba, base_scale, rotations, factors, backend, progress), {}
+    if backend == "dtm":
+        from .matcher import dtm_score_maps  # torch only when the learned matcher runs
+        return dtm_score_maps(tile, rgba, base_scale, rotations, factors, settings, progress)
+    raise ValueError(f"unknown dtm backend {backend!r}")
+
+
+def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: DtmSettings):
+    """Score maps and peaks of one render on one tile (satellite pixels in the peaks)."""
+    work_per_sat = sat_gsd_m / settings.work_gsd_m
+    tile = resample_tile(sat_rgb, work_per_sat)
+    rotations = np.arange(settings.rotations) * 360.0 / settings.rotations
+    factors = np.asarray(settings.scales, float)
+    with tqdm(total=len(rotations) * len(factors), desc=f"dtm {settings.backend}", unit="template",
+              mininterval=5, disable=None) as progress:
+        maps, training = score_maps(settings.backend, tile, rgba, sat_per_zen * work_per_sat, rotations, factors,
+                                    settings, progress)
+    searched = apply_prior(maps, grid, work_per_sat, settings.prior)
+    radius = 0.5 * min(rgba.shape[:2]) * sat_per_zen * work_per_sat
+    peaks = find_peaks(maps, work_per_sat, sat_per_zen, (rgba.shape[1], rgba.shape[0]), settings.peaks, radius)
+    return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched, **training}
+
+
+def run_dtm(zenith_png, footprint_json, satellite, heatmap_npy, heatmap_png, dtm_json, settings: DtmSettings) -> dict:
+    t0 = time.perf_counter()
+    rgba = read_zenith_rgba(zenith_png)
+    if (rgba[..., 3] > 127).sum() < 64:
+        raise StageError(f"{zenith_png}: the zenith render covers almost no ground; nothing to match")
+    sat = load_satellite(satellite)
+    gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
+    sat_per_zen = sat_per_zenith_px(read_json(footprint_json), (rgba.shape[1], rgba.shape[0]), footprint_json)
+    maps, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
+    heat = pooled_heatmap(maps, info["work_per_sat_px"], sat.rgb.shape[:2], settings.heatmap_stride_px)
+    with atomic_path(heatmap_npy) as tmp:
+        np.save(tmp, heat)
+    with atomic_path(heatmap_png) as tmp:
+        if not cv2.imwrite(str(tmp), heatmap_picture(sat.rgb, heat.max(axis=(0, 1)), peaks)):
+            raise OSError(f"could not write {heatmap_png}")
+    best = peaks[0]
+    others = [{**p.as_dict(), "distance_m": float(np.hypot(*np.subtract(p.placement.centre_px,
+                                                                         best.placement.centre_px)) * gsd)}
+              for p in peaks[1:]]
+    report = {"backend": settings.backend, "best": best.as_dict(), "peaks": others, "confidence": confidence(peaks),
+              "satellite_gsd_m": gsd, "sat_per_zenith_px": sat_per_zen,
+              "heatmap": {"file": Path(heatmap_npy).name, "shape": list(heat.shape),
+                          "stride_px": settings.heatmap_stride_px,
+                          "axes": "scale, rotation, row cell, column cell",
+                          "rotations_deg": maps.rotations_deg, "scale_factors": maps.scale_factors},
+              "prior": settings.prior, **info, "seconds": time.perf_counter() - t0}
+    write_json(dtm_json, report)
+    log.info("dtm %s: best at satellite px (%.1f, %.1f), %.1f deg, x%.2f, score %.3f (next %.3f, %.1f m away), %.0f s",
+             settings.backend, *best.placement.centre_px, best.placement.rotation_deg, best.scale_factor, best.score,
+             peaks[1].score if len(peaks) > 1 else float("nan"), others[0]["distance_m"] if others else float("nan"),
+             report["seconds"])
+    return report
