@@ -1,0 +1,123 @@
+"""The model -> world similarity from the correspondences, and every registered camera in WGS84.
+
+The similarity is a robust 3-D fit (LO-RANSAC over 3-point samples, Umeyama refinement:
+``world2model.robust_similarity``) from model points to the local metric frame. The ground
+correspondences are coplanar (model: the zenith ground plane; local: z = 0), and COLMAP's
+estimator refuses exactly coplanar sets (its check is on the whole set, not only on the
+samples). The vertical is known, though: it is the zenith frame's up, and the placement
+gives the metric scale. So every ground correspondence gets a twin ``lift_m`` metres above
+it (model: + lift_m / metres_per_unit along up; local: z = lift_m). The twins state only
+what the zenith frame already says, so the problem is well-posed without changing its
+answer; the ground points still fix the in-plane rotation, the translation and the scale.
+The fit must keep the zenith vertical as local up (``max_up_error_deg``): a mirrored or
+tilted fit is an error, not a result.
+
+Altitudes: the satellite has none, so the local frame's z = 0 is the ground plane of the
+zenith stage and ``alt = z + ground_altitude_m`` (config, default 0): a camera's ``alt`` is
+its height above the ground plus that configured ground altitude, in metres.
+"""
+
+import json
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ..errors import StageError
+from ..geodesy import LocalFrame
+from ..io import atomic_path
+from ..world2model import Similarity, robust_similarity
+from .correspond import Correspondences
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class ModelToWorld:
+    similarity: Similarity  # model -> local frame
+    frame: LocalFrame
+    inliers: np.ndarray  # (N,) bool over the correspondences
+    residuals_m: np.ndarray  # (N,)
+    up_error_deg: float
+
+    def as_dict(self) -> dict:
+        R = self.similarity.rotation
+        return {"scale_m_per_unit": self.similarity.scale, "rotation": R, "translation_m": self.similarity.translation,
+                "maps": "local = scale * rotation @ model + translation",
+                "local_frame": {"lat0": self.frame.lat0, "lon0": self.frame.lon0, "alt0": self.frame.alt0,
+                                "axes": "x east, y north, z up (m); transverse Mercator at (lat0, lon0)"},
+                "up_error_deg": self.up_error_deg}
+
+
+def residual_stats(residuals) -> dict:
+    r = np.asarray(residuals, float)
+    if r.size == 0:
+        return {"n": 0}
+    return {"n": int(r.size), "median_m": float(np.median(r)), "p90_m": float(np.percentile(r, 90)),
+            "rmse_m": float(np.sqrt(np.mean(r ** 2))), "max_m": float(r.max())}
+
+
+def lifted_twins(corr: Correspondences, up_model, metres_per_unit: float, lift_m: float) -> Correspondences:
+    """The ground correspondences moved ``lift_m`` metres up, in both frames."""
+    ground = corr.kind == "ground"
+    up = np.asarray(up_model, float) / np.linalg.norm(up_model)
+    model = corr.model[ground] + up * (lift_m / metres_per_unit)
+    local = corr.local[ground] + [0.0, 0.0, lift_m]
+    return Correspondences(model, local, corr.zenith_px[ground], np.full(int(ground.sum()), "up"))
+
+
+def fit_model_to_world(corr: Correspondences, frame: LocalFrame, up_model, metres_per_unit: float,
+                       max_error_m: float, max_up_error_deg: float, seed: int = 0,
+                       lift_m: float = 1.0) -> ModelToWorld:
+    """Robust similarity model -> local. ``up_model``: the zenith frame's vertical;
+    ``metres_per_unit``: the placement's metric scale (only for the lifted twins)."""
+    if len(corr) < 3:
+        raise StageError(f"only {len(corr)} model-world correspondences (the render covers too little of "
+                         f"itself); a similarity needs 3")
+    twins = lifted_twins(corr, up_model, metres_per_unit, lift_m)
+    both = Correspondences.join(corr, twins)
+    try:
+        sim, _ = robust_similarity(both.model, both.local, max_error_m, seed)
+    except ValueError as err:
+        raise StageError(f"model -> world similarity: {err}") from err
+    inliers = np.linalg.norm(sim.apply(corr.model) - corr.local, axis=1) <= max_error_m
+    up = np.asarray(up_model, float)
+    up_local = sim.rotation @ (up / np.linalg.norm(up))
+    up_error = float(np.degrees(np.arccos(np.clip(up_local[2], -1.0, 1.0))))
+    if up_error > max_up_error_deg:
+        raise StageError(f"the model -> world similarity turns the zenith vertical {up_error:.1f} deg away from "
+                         f"local up (max_up_error_deg {max_up_error_deg}); the correspondences are degenerate "
+                         f"or the placement is mirrored")
+    residuals = np.linalg.norm(sim.apply(corr.model) - corr.local, axis=1)
+    return ModelToWorld(sim, frame, inliers, residuals, up_error)
+
+
+def cameras_to_wgs84(centres: dict, fit: ModelToWorld) -> pd.DataFrame:
+    """image name -> model camera centre  ==>  image,lat,lon,alt (sorted by image)."""
+    names = sorted(centres)
+    if not names:
+        return pd.DataFrame(columns=["image", "lat", "lon", "alt"])
+    local = fit.similarity.apply(np.array([centres[n] for n in names], float))
+    lat, lon, alt = fit.frame.to_wgs84(local)
+    return pd.DataFrame({"image": names, "lat": lat, "lon": lon, "alt": alt})
+
+
+def write_cameras_csv(table: pd.DataFrame, path) -> None:
+    with atomic_path(path) as tmp:
+        table.to_csv(tmp, index=False, float_format="%.9f")
+
+
+def cameras_geojson(table: pd.DataFrame) -> dict:
+    """A FeatureCollection of Points ([lon, lat] order, as GeoJSON wants), properties image and alt."""
+    return {"type": "FeatureCollection",
+            "features": [{"type": "Feature",
+                          "geometry": {"type": "Point",
+                                       "coordinates": [round(float(r.lon), 9), round(float(r.lat), 9)]},
+                          "properties": {"image": str(r.image), "alt": round(float(r.alt), 3)}}
+                         for r in table.itertuples(index=False)]}
+
+
+def write_cameras_geojson(table: pd.DataFrame, path) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(cameras_geojson(table), indent=1) + "\n")

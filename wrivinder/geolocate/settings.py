@@ -1,0 +1,43 @@
+"""Settings of the geolocate stage (defaults; config.yaml's ``geolocate:`` overrides them)."""
+
+from dataclasses import dataclass, field
+
+FINE_BACKENDS = ("dense", "ecc", "features", "learned", "none")
+
+
+@dataclass(frozen=True)
+class FineSettings:
+    """Fine alignment of the zenith render on the satellite around the DTM placement."""
+
+    backend: str = "dense"  # dense | ecc | features | learned | none
+    fallback: str = "dense"  # what runs when backend: learned has no usable weights
+    learned_weights: str | None = None  # local path of a learned cross-modal matcher's weights
+    margin_m: float = 8.0  # satellite patch = the placed render's outline grown by this
+    max_shift_m: float = 4.0  # a refinement that moves the centre further is refused
+    max_rotation_deg: float = 8.0  # ... or turns it more
+    max_scale_change: float = 0.12  # ... or rescales it more (fraction)
+    min_gain: float = 0.002  # the score must rise by this to replace the DTM placement
+    alpha_threshold: float = 0.5  # a zenith pixel is covered above this alpha
+    work_max_px: int = 320  # the render is shrunk to this size for alignment
+    blur_sat_px: float = 0.75  # Gaussian blur of both images, in satellite pixels
+    window_sat_px: float = 7.5  # local-NCC window, in satellite pixels
+    chroma_weight: float = 0.7  # score = this x chroma NCC + the rest x local NCC
+    coarse_step_frac: float = 0.33  # coarse search step, fraction of the window
+    coarse_rotations: int = 5  # turns tried in the coarse search, evenly inside +-max_rotation_deg
+    starts: int = 4  # best coarse candidates refined by Nelder-Mead
+    sift_ratio: float = 0.8  # features backend: Lowe's ratio
+    ransac_px: float = 3.0  # features backend: RANSAC threshold in satellite pixels
+    min_matches: int = 8  # features backend: fewer RANSAC inliers is a failure
+
+
+@dataclass(frozen=True)
+class GeolocateSettings:
+    fine: FineSettings = field(default_factory=FineSettings)
+    grid_step_px: float = 4.0  # zenith-pixel spacing of the ground correspondences
+    max_correspondences: int = 4000  # per kind (ground grid, SfM points), thinned at random (seeded)
+    use_sfm_points: bool = True  # add SfM ground-band points, via their nearest rendered splat
+    nearest_splat_px: float = 2.0  # ... when that splat is closer than this (zenith px, in 3-D)
+    ransac_max_error_m: float = 0.5  # inlier threshold of the model -> local similarity
+    max_up_error_deg: float = 2.0  # the similarity must keep model up (zenith frame) as local up
+    ground_altitude_m: float = 0.0  # altitude of the ground plane (the satellite gives none)
+    seed: int = 0

@@ -1,0 +1,134 @@
+"""The geolocate stage: refine the DTM placement on the satellite, tie the model to the
+world through the placed render, and put every registered camera in WGS84.
+
+dtm.json + zenith.png/json + footprint.json + sparse/ + splat.ply + satellite.tif
+  -> cameras_gps.csv, cameras.geojson, geolocate.json
+"""
+
+import logging
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ..errors import InputError, StageError
+from ..io import read_json, write_json
+from ..placement import Placement
+from ..scene import load_satellite
+from ..splat.ply import read_ply
+from ..splat.views import load_reconstruction, sparse_points
+from ..world2model import camera_centres
+from ..zenith.frame import ZenithFrame
+from .cameras import (cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv,
+                      write_cameras_geojson)
+from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
+                         sfm_correspondences)
+from .fine import refine_placement
+from .settings import GeolocateSettings
+
+log = logging.getLogger(__name__)
+
+
+def read_placement(dtm_json) -> Placement:
+    path = Path(dtm_json)
+    try:
+        best = read_json(path)["best"]
+        return Placement.from_dict(best)
+    except FileNotFoundError as err:
+        raise InputError(path, "dtm.json not found; run the dtm stage first") from err
+    except (KeyError, TypeError, ValueError) as err:
+        raise InputError(path, f"no usable 'best' placement (centre_px, rotation_deg, scale, zenith_size): "
+                               f"{err}") from err
+
+
+def read_zenith_rgba(path, frame: ZenithFrame) -> np.ndarray:
+    """(H, W, 4) uint8 RGBA of zenith.png; its size must be the zenith frame's."""
+    bgra = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if bgra is None:
+        raise InputError(path, "not a readable image")
+    if bgra.ndim != 3 or bgra.shape[2] != 4:
+        raise InputError(path, f"expected an RGBA render (alpha = coverage), got shape {bgra.shape}")
+    if bgra.shape[:2] != (frame.height, frame.width):
+        raise InputError(path, f"render is {bgra.shape[1]}x{bgra.shape[0]} px but zenith.json says "
+                               f"{frame.width}x{frame.height}")
+    return cv2.cvtColor(bgra, cv2.COLOR_BGRA2RGBA)
+
+
+def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
+                  cameras_csv, cameras_geojson, report_json, settings: GeolocateSettings) -> dict:
+    t0 = time.perf_counter()
+    zenith_report = read_json(zenith_json)
+    frame = ZenithFrame.from_dict(zenith_report["zenith"])
+    up_model = np.asarray(frame.rotation[2], float)
+    dtm = read_placement(dtm_json)
+    if tuple(dtm.zenith_size) != (frame.width, frame.height):
+        raise InputError(dtm_json, f"placement is for a {dtm.zenith_size[0]}x{dtm.zenith_size[1]} render but "
+                                   f"zenith.json's is {frame.width}x{frame.height}; rerun the dtm stage")
+    rgba = read_zenith_rgba(zenith_png, frame)
+    sat = load_satellite(satellite)
+    gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*dtm.centre_px)))
+
+    fine = refine_placement(rgba, sat.rgb, dtm, settings.fine, gsd)
+    placement = fine.placement
+
+    alpha = rgba[..., 3].astype(np.float32) / 255
+    world = placement_frame(placement, sat.grid, settings.ground_altitude_m)
+    thr = settings.fine.alpha_threshold
+    parts = [ground_correspondences(frame, placement, alpha, sat.grid, world, thr, settings.grid_step_px,
+                                    settings.max_correspondences, settings.seed)]
+    rec = load_reconstruction(sparse_dir)
+    if settings.use_sfm_points:
+        xyz, _ = sparse_points(rec)
+        band = float(zenith_report.get("ground_band_units", 0.35 * zenith_report["camera_height_median_units"]))
+        means = read_ply(splat_ply).means
+        parts.append(sfm_correspondences(xyz, means, frame, placement, alpha, sat.grid, world, band, thr,
+                                         settings.nearest_splat_px, settings.max_correspondences, settings.seed))
+    corr = Correspondences.join(*parts)
+    if corr.count("ground") < 3:
+        raise StageError(f"{zenith_png}: only {corr.count('ground')} covered render pixels; cannot tie the model "
+                         f"to the satellite")
+    mpu = metres_per_model_unit(placement, sat.grid, frame)
+    fit = fit_model_to_world(corr, world, up_model, mpu, settings.ransac_max_error_m, settings.max_up_error_deg,
+                             settings.seed)
+    centres = camera_centres(rec)
+    table = cameras_to_wgs84(centres, fit)
+
+    footprint = read_json(footprint_json) if footprint_json and Path(footprint_json).is_file() else {}
+    footprint_mpu = footprint.get("scale", {}).get("metres_per_unit")
+    residuals = {"all": residual_stats(fit.residuals_m), "inliers": residual_stats(fit.residuals_m[fit.inliers])}
+    for kind in ("ground", "sfm"):
+        residuals[f"{kind}_inliers"] = residual_stats(fit.residuals_m[fit.inliers & (corr.kind == kind)])
+    report = {
+        "fine_alignment": fine.as_dict(),
+        "placement": placement.as_dict(),
+        "placement_dtm": dtm.as_dict(),
+        "satellite_gsd_m": gsd,
+        "correspondences": {"total": len(corr), "ground": corr.count("ground"), "sfm": corr.count("sfm"),
+                            "inliers": int(fit.inliers.sum()),
+                            "ground_inliers": int((fit.inliers & (corr.kind == "ground")).sum()),
+                            "sfm_inliers": int((fit.inliers & (corr.kind == "sfm")).sum()),
+                            "ransac_max_error_m": settings.ransac_max_error_m,
+                            "sfm_points_via": "nearest rendered splat (3-D), its zenith pixel and height",
+                            "vertical": "each ground pair also enters lifted 1 m along the zenith up (coplanar "
+                                        "pairs alone leave COLMAP's estimator degenerate)"},
+        "similarity": fit.as_dict(),
+        "residuals": residuals,
+        "scale_check": {"similarity_m_per_unit": fit.similarity.scale,
+                        "placement_m_per_unit": mpu,
+                        "footprint_m_per_unit": footprint_mpu,
+                        "ratio_to_footprint": (fit.similarity.scale / footprint_mpu) if footprint_mpu else None},
+        "altitude": {"ground_altitude_m": settings.ground_altitude_m,
+                     "meaning": "alt = height above the zenith ground plane (m) + ground_altitude_m; "
+                                "the satellite gives no altitude"},
+        "cameras": int(len(table)),
+        "seconds": time.perf_counter() - t0,
+    }
+    write_cameras_csv(table, cameras_csv)
+    write_cameras_geojson(table, cameras_geojson)
+    write_json(report_json, report)
+    log.info("geolocate: fine %s (%s), %d correspondences (%d ground, %d sfm), %d inliers, median residual %.3f m, "
+             "%d cameras, %.1f s", fine.backend, "accepted" if fine.accepted else "DTM kept", len(corr),
+             corr.count("ground"), corr.count("sfm"), fit.inliers.sum(), residuals["inliers"].get("median_m", np.nan),
+             len(table), report["seconds"])
+    return report
