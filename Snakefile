@@ -11,12 +11,18 @@ configfile: "config.yaml"
 validate(config, "schemas/config.schema.yaml")
 
 
+report: "report/workflow.rst"
+
+
 include: "rules/common.smk"
 include: "rules/synthetic.smk"
 include: "rules/scene.smk"
 include: "rules/sfm.smk"
 include: "rules/splat.smk"
 include: "rules/zenith.smk"
+include: "rules/dtm.smk"
+include: "rules/geolocate.smk"
+include: "rules/report.smk"
 
 
 localrules:
@@ -24,6 +30,8 @@ localrules:
 
 
 rule demo:
-    """The README's main job: the default scene through the stages that exist so far."""
+    """The README's main job: the default scene end to end (camera GPS, metrics, overlay)."""
+    default_target: True
     input:
-        f"results/{config['default_scene']}/footprint.json",
+        f"results/{config['default_scene']}/metrics.json",
+        f"results/{config['default_scene']}/overlay.png",

@@ -57,6 +57,45 @@ metric:
 world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity
 
+dtm:
+  backend: ncc                 # ncc (chroma NCC) | ncc_intensity | ncc_gradient | ncc_all | dtm (learned)
+  work_gsd_m: 0.3              # both images resampled to this many metres per pixel
+  rotations: 36                # angles over the full turn (10 degree steps)
+  scales: [0.9, 1.0, 1.1]      # x the metric stage's footprint (its scale is approximate)
+  heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy
+  peaks: 5                     # next-best distinct placements reported beside the best
+  prior: null                  # {lat: .., lon: .., radius_m: ..} searches only there
+  network:                     # the Deep Template Matcher (backend: dtm)
+    width: 0.5                 # ResNet-18 channel multiplier
+    stages: 2                  # residual stages: feature stride 8
+    embed_dim: 64
+    weights: null              # local checkpoint; trained from random weights on the tile without
+  train:
+    steps: 100
+    batch: 12
+    lr: 0.002
+    margin_frac: 0.25
+    degrade: true
+
+geolocate:
+  grid_step_px: 4.0            # zenith-pixel spacing of the ground correspondences
+  max_correspondences: 4000    # per kind (ground grid, SfM points), thinned at random (seed)
+  use_sfm_points: true         # SfM ground-band points too, via their nearest rendered splat
+  nearest_splat_px: 2.0        # ... within this many zenith pixels (3-D distance)
+  ransac_max_error_m: 0.5      # inlier threshold of the model -> world similarity
+  max_up_error_deg: 2.0        # the fit must keep the zenith vertical as local up
+  ground_altitude_m: 0.0       # the satellite has no heights: alt = height above ground + this
+  fine:
+    backend: dense             # dense (score search) | ecc | features (SIFT) | learned | none
+    fallback: dense            # runs when backend: learned has no usable weights
+    learned_weights: null      # local weights of a learned matcher (none built in: skipped, logged)
+    margin_m: 8.0              # satellite patch = placed render outline grown by this
+    max_shift_m: 4.0           # a refinement moving the centre further is refused (DTM kept)
+    max_rotation_deg: 8.0      # ... or turning it more
+    max_scale_change: 0.12     # ... or rescaling it more
+    min_gain: 0.002            # ... or not raising the score by this much
+    chroma_weight: 0.7         # score = 0.7 chroma NCC + 0.3 local NCC
+
 scenes:
   # ---- MC-Sat scenes of the paper's Table 2 (data not shipped; put it under scenes_dir) ----
   APL_Front_Door:

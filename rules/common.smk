@@ -42,3 +42,13 @@ def stage_log(stage):
 
 def stage_benchmark(stage):
     return f"results/{{scene}}/benchmarks/{stage}.tsv"
+
+
+def required_satellite(wildcards):
+    """The scene's satellite tile; stages that place the render cannot run without one."""
+    files = scene_files(wildcards)
+    if "satellite" not in files:
+        root = scene_root(wildcards.scene)
+        raise WorkflowError(f"{root / 'satellite.tif'}: scene {wildcards.scene!r} has no satellite tile, "
+                            "so its render cannot be placed (SfM, splats and World2Model still run)")
+    return files["satellite"]

@@ -76,6 +76,77 @@ properties:
     additionalProperties: false
     properties:
       ransac_max_error_m: {type: number, exclusiveMinimum: 0}
+  dtm:
+    type: object
+    additionalProperties: false
+    properties:
+      backend: {enum: [ncc, ncc_intensity, ncc_gradient, ncc_all, dtm]}
+      work_gsd_m: {type: number, exclusiveMinimum: 0}
+      rotations: {type: integer, minimum: 1}
+      scales: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      heatmap_stride_px: {type: integer, minimum: 1}
+      peaks: {type: integer, minimum: 0}
+      prior:
+        type: ["null", object]
+        additionalProperties: false
+        required: [lat, lon, radius_m]
+        properties:
+          lat: {type: number, minimum: -90, maximum: 90}
+          lon: {type: number, minimum: -180, maximum: 180}
+          radius_m: {type: number, exclusiveMinimum: 0}
+      network:
+        type: object
+        additionalProperties: false
+        properties:
+          width: {type: number, exclusiveMinimum: 0}
+          stages: {type: integer, minimum: 1, maximum: 4}
+          embed_dim: {type: integer, minimum: 1}
+          weights: {type: ["null", string]}
+      train:
+        type: object
+        additionalProperties: false
+        properties:
+          steps: {type: integer, minimum: 0}
+          batch: {type: integer, minimum: 1}
+          lr: {type: number, exclusiveMinimum: 0}
+          margin_frac: {type: number, exclusiveMinimum: 0}
+          rotation_jitter_deg: {type: ["null", number], minimum: 0}
+          scale_jitter: {type: ["null", number], minimum: 0}
+          degrade: {type: boolean}
+  geolocate:
+    type: object
+    additionalProperties: false
+    properties:
+      grid_step_px: {type: number, minimum: 1}
+      max_correspondences: {type: integer, minimum: 3}
+      use_sfm_points: {type: boolean}
+      nearest_splat_px: {type: number, exclusiveMinimum: 0}
+      ransac_max_error_m: {type: number, exclusiveMinimum: 0}
+      max_up_error_deg: {type: number, exclusiveMinimum: 0, maximum: 90}
+      ground_altitude_m: {type: number}
+      fine:
+        type: object
+        additionalProperties: false
+        properties:
+          backend: {enum: [dense, ecc, features, learned, none]}
+          fallback: {enum: [dense, ecc, features, none]}
+          learned_weights: {type: ["null", string]}
+          margin_m: {type: number, minimum: 0}
+          max_shift_m: {type: number, exclusiveMinimum: 0}
+          max_rotation_deg: {type: number, exclusiveMinimum: 0}
+          max_scale_change: {type: number, exclusiveMinimum: 0, maximum: 1}
+          min_gain: {type: number}
+          alpha_threshold: {type: number, minimum: 0, maximum: 1}
+          work_max_px: {type: integer, minimum: 32}
+          blur_sat_px: {type: number, minimum: 0}
+          window_sat_px: {type: number, exclusiveMinimum: 0}
+          chroma_weight: {type: number, minimum: 0, maximum: 1}
+          coarse_step_frac: {type: number, exclusiveMinimum: 0}
+          coarse_rotations: {type: integer, minimum: 1}
+          starts: {type: integer, minimum: 1}
+          sift_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
+          ransac_px: {type: number, exclusiveMinimum: 0}
+          min_matches: {type: integer, minimum: 2}
   scenes:
     type: object
     propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}

@@ -5,7 +5,9 @@ Knows nothing of Snakemake: the rules call these with ``config`` and get plain v
 from dataclasses import fields
 from pathlib import Path
 
+from .dtm.settings import DtmSettings, NetworkSettings, TrainSettings
 from .errors import InputError
+from .geolocate.settings import FineSettings, GeolocateSettings
 from .scene import LAYOUT_HELP, SceneLayout
 from .sfm.settings import SfmSettings
 from .splat.settings import DensifySettings, SplatSettings
@@ -98,3 +100,44 @@ def zenith_settings(config: dict) -> dict:
 
 def metric_settings(config: dict) -> dict:
     return vars(_pick(MetricSettings, config["metric"]))
+
+
+def scenes_with_data(config: dict, registry_base: Path = Path(".")) -> list[str]:
+    """The registry's scenes that a run can use, in registry order: every synthetic scene (a
+    rule makes its data) and every other scene whose folder holds images/."""
+    names = []
+    for name in config.get("scenes", {}):
+        try:
+            require_scene_on_disk(config, name, registry_base)
+        except SceneNotFound:
+            continue
+        names.append(name)
+    return names
+
+
+def dtm_settings(config: dict) -> dict:
+    """Plain dict of the dtm stage's settings (network and training as nested dicts)."""
+    section = dict(config["dtm"])
+    network = vars(_pick(NetworkSettings, section.pop("network", {})))
+    train = vars(_pick(TrainSettings, section.pop("train", {})))
+    if "scales" in section:
+        section["scales"] = tuple(section["scales"])
+    return {**vars(_pick(DtmSettings, section, seed=config["seed"])), "network": network, "train": train}
+
+
+def dtm_settings_from(values: dict) -> DtmSettings:
+    values = dict(values)
+    network, train = values.pop("network", {}), values.pop("train", {})
+    return _pick(DtmSettings, values, network=_pick(NetworkSettings, network), train=_pick(TrainSettings, train))
+
+
+def geolocate_settings(config: dict) -> dict:
+    """Plain dict of the geolocate stage's settings (fine alignment as a nested dict), seed included."""
+    section = dict(config.get("geolocate", {}))
+    fine = vars(_pick(FineSettings, section.pop("fine", {})))
+    return {**vars(_pick(GeolocateSettings, section, seed=config["seed"])), "fine": fine}
+
+
+def geolocate_settings_from(values: dict) -> GeolocateSettings:
+    values = dict(values)
+    return _pick(GeolocateSettings, values, fine=_pick(FineSettings, values.pop("fine", {})))

@@ -1,0 +1,107 @@
+"""DTM benchmark: how often the placement search puts the zenith render within 3 m and 5
+degrees of where the ground truth says it lies, per backend and ablation.
+
+    .venv/bin/python benchmarks/dtm_benchmark.py synth_density_01 synth_density_02 ... [--variants ncc dtm]
+
+Needs each scene's zenith render and footprint (`snakemake --cores 2 results/<scene>/footprint.json`);
+the true placement comes from SfM cameras fitted to cameras_gt.csv (World2Model's similarity).
+Appends one record per (scene, variant) to benchmarks/results/dtm.jsonl with the machine.
+"""
+
+import argparse
+import dataclasses
+import datetime
+import json
+import sys
+import time
+from pathlib import Path
+
+import cv2  # noqa: F401
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from sfm_benchmark import machine, scene_dir  # noqa: E402
+
+from wrivinder.config import dtm_settings, dtm_settings_from  # noqa: E402
+from wrivinder.dtm.stage import locate, read_zenith_rgba, sat_per_zenith_px  # noqa: E402
+from wrivinder.io import read_json  # noqa: E402
+from wrivinder.placement import placement_error  # noqa: E402
+from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402
+from wrivinder.splat.views import load_reconstruction  # noqa: E402
+from wrivinder.truth import true_placement  # noqa: E402
+from wrivinder.world2model import camera_centres  # noqa: E402
+from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
+
+CENTRE_OK_M, ROTATION_OK_DEG = 3.0, 5.0
+VARIANTS = {  # name -> overrides of config's dtm section
+    "ncc": {"backend": "ncc"},
+    "ncc_intensity": {"backend": "ncc_intensity"},
+    "ncc_gradient": {"backend": "ncc_gradient"},
+    "ncc_all": {"backend": "ncc_all"},
+    "ncc_no_rotation_search": {"backend": "ncc", "rotations": 1},
+    "dtm": {"backend": "dtm"},
+    "dtm_no_degradation": {"backend": "dtm", "train": {"degrade": False}},
+    "dtm_untrained": {"backend": "dtm", "train": {"steps": 0}},
+}
+
+
+def variant_settings(config: dict, overrides: dict):
+    base = dtm_settings(config)
+    merged = {**base, **{k: v for k, v in overrides.items() if k != "train"},
+              "train": {**base["train"], **overrides.get("train", {})}}
+    return dtm_settings_from(merged)
+
+
+def score_scene(config: dict, scene: str, variants) -> list[dict]:
+    results = REPO / "results" / scene
+    root = scene_dir(config, scene)
+    frame = ZenithFrame.from_dict(read_json(results / "zenith.json")["zenith"])
+    centres = camera_centres(load_reconstruction(results / "sparse"))
+    sat = load_satellite(root / "satellite.tif")
+    truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)), sat.grid,
+                           config["world2model"]["ransac_max_error_m"])
+    rgba = read_zenith_rgba(results / "zenith.png")
+    sat_per_zen = sat_per_zenith_px(read_json(results / "footprint.json"), (rgba.shape[1], rgba.shape[0]),
+                                    results / "footprint.json")
+    gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
+    records = []
+    for name in variants:
+        settings = variant_settings(config, VARIANTS[name])
+        t0 = time.perf_counter()
+        _, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
+        seconds = time.perf_counter() - t0
+        errors = [placement_error(p.placement, truth, gsd) for p in peaks]
+        ok = [e["centre_error_m"] <= CENTRE_OK_M and e["rotation_error_deg"] <= ROTATION_OK_DEG for e in errors]
+        record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "variant": name,
+                  "settings": dataclasses.asdict(settings), "truth": truth.as_dict(), "best": peaks[0].as_dict(),
+                  **errors[0], "success": ok[0], "first_correct_peak": ok.index(True) if any(ok) else None,
+                  "score": peaks[0].score, "second_score": peaks[1].score if len(peaks) > 1 else None,
+                  "zenith_coverage": float((rgba[..., 3] > 127).mean()),
+                  "training": info.get("training"), "seconds": seconds, "machine": machine()}
+        print(f"{scene:18s} {name:24s} centre {errors[0]['centre_error_m']:7.2f} m  rotation "
+              f"{errors[0]['rotation_error_deg']:6.1f} deg  {'OK ' if ok[0] else 'bad'}  "
+              f"first correct peak {record['first_correct_peak']}  {seconds:6.1f} s", flush=True)
+        records.append(record)
+    return records
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenes", nargs="+")
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
+    args = parser.parse_args()
+    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    out = REPO / "benchmarks" / "results" / "dtm.jsonl"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    for scene in args.scenes:
+        for record in score_scene(config, scene, args.variants):
+            with out.open("a") as f:
+                f.write(json.dumps(record, default=float) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+# Evaluation and reporting: metrics.json per scene, overlay.png, and the results table across scenes.
+from wrivinder.results_table import registry_entry_for_params
+
+
+def metrics_inputs(wildcards):
+    """What the scene has decides what is scored: a scene without a satellite tile (lund) has
+    no geolocation, only World2Model."""
+    files = scene_files(wildcards)
+    inputs = {"sfm": f"results/{wildcards.scene}/sfm.json", "sparse": f"results/{wildcards.scene}/sparse"}
+    if "satellite" in files:
+        inputs["cameras_gps"] = f"results/{wildcards.scene}/cameras_gps.csv"
+        inputs["geolocate"] = f"results/{wildcards.scene}/geolocate.json"
+    if "ground_truth" in files:
+        inputs["ground_truth"] = files["ground_truth"]
+    return inputs
+
+
+rule metrics:
+    input:
+        unpack(metrics_inputs),
+    output:
+        "results/{scene}/metrics.json",
+    params:
+        root=lambda w: str(scene_root(w.scene)),
+        benchmarks=lambda w: f"results/{w.scene}/benchmarks",
+        max_error_m=config["world2model"]["ransac_max_error_m"],
+        seed=config["seed"],
+    conda:
+        "../envs/wrivinder.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    log:
+        stage_log("metrics"),
+    benchmark:
+        stage_benchmark("metrics")
+    script:
+        "../workflow_scripts/metrics.py"
+
+
+def overlay_inputs(wildcards):
+    files = scene_files(wildcards)
+    if "satellite" not in files:
+        raise WorkflowError(f"scene '{wildcards.scene}' has no satellite.tif, so it has no geolocation and no "
+                            f"overlay (its metrics.json carries World2Model only)")
+    inputs = {"satellite": files["satellite"],
+              "cameras_gps": f"results/{wildcards.scene}/cameras_gps.csv",
+              "geolocate": f"results/{wildcards.scene}/geolocate.json"}
+    if "ground_truth" in files:
+        inputs["ground_truth"] = files["ground_truth"]
+    return inputs
+
+
+rule overlay:
+    input:
+        unpack(overlay_inputs),
+    output:
+        report("results/{scene}/overlay.png", caption="../report/overlay.rst", category="Scenes",
+               subcategory="{scene}", labels={"scene": "{scene}", "figure": "overlay"}),
+    params:
+        root=lambda w: str(scene_root(w.scene)),
+    conda:
+        "../envs/wrivinder.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    log:
+        stage_log("overlay"),
+    benchmark:
+        stage_benchmark("overlay")
+    script:
+        "../workflow_scripts/overlay.py"
+
+
+TABLE_SCENES = wcfg.scenes_with_data(config, registry_base=Path(workflow.basedir))
+SATELLITE_SCENES = [s for s in TABLE_SCENES if s in SYNTHETIC_SCENES
+                    or (wcfg.scene_root(config, s, Path(workflow.basedir)) / "satellite.tif").exists()]
+
+
+rule results_table:
+    input:
+        expand("results/{scene}/metrics.json", scene=TABLE_SCENES),
+    output:
+        csv=report("results/table.csv", caption="../report/table.rst", category="Results table",
+                   labels={"table": "csv"}),
+        md=report("results/table.md", caption="../report/table.rst", category="Results table",
+                  labels={"table": "markdown"}),
+        tex="results/table.tex",
+    params:
+        entries={s: registry_entry_for_params(wcfg.scene_entry(config, s)) for s in TABLE_SCENES},
+    conda:
+        "../envs/wrivinder.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    log:
+        "results/logs/results_table.log",
+    benchmark:
+        "results/benchmarks/results_table.tsv"
+    script:
+        "../workflow_scripts/results_table.py"
+
+
+localrules:
+    results_table,
+    all_scenes,
+
+
+rule all_scenes:
+    """Every scene with data through the pipeline: the table, each scene's overlay (and the
+    figures the report shows). `snakemake --report report.html all_scenes` after a run."""
+    input:
+        "results/table.md",
+        expand("results/{scene}/overlay.png", scene=SATELLITE_SCENES),

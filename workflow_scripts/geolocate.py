@@ -1,0 +1,13 @@
+"""Rule geolocate: dtm.json + zenith + footprint + sparse/ + splat.ply + satellite -> cameras_gps.csv,
+cameras.geojson, geolocate.json."""
+import cv2  # noqa: F401  (before pycolmap)
+
+from wrivinder.config import geolocate_settings_from
+from wrivinder.geolocate.stage import run_geolocate
+from wrivinder.logs import logging_to
+
+with logging_to(snakemake.log[0]):
+    run_geolocate(snakemake.input.dtm, snakemake.input.zenith_png, snakemake.input.zenith, snakemake.input.footprint,
+                  snakemake.input.sparse, snakemake.input.splat, snakemake.input.satellite,
+                  snakemake.output.cameras, snakemake.output.geojson, snakemake.output.report,
+                  geolocate_settings_from(snakemake.params.settings))

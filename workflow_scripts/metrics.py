@@ -1,0 +1,12 @@
+"""Rule metrics: sfm.json + sparse/ (+ cameras_gps.csv, geolocate.json, ground truth) -> metrics.json."""
+from wrivinder.logs import logging_to
+
+with logging_to(snakemake.log[0]):
+    from wrivinder.metrics import run_metrics
+
+    inp = snakemake.input
+    run_metrics(snakemake.output[0], scene=snakemake.wildcards.scene, sfm_json=inp.sfm, sparse_dir=inp.sparse,
+                scene_root=snakemake.params.root, cameras_gps=inp.get("cameras_gps"),
+                ground_truth_csv=inp.get("ground_truth"), geolocate_json=inp.get("geolocate"),
+                benchmark_dir=snakemake.params.benchmarks, max_error_m=snakemake.params.max_error_m,
+                seed=snakemake.params.seed)
