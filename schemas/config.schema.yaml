@@ -83,6 +83,10 @@ properties:
       backend: {enum: [ncc, ncc_intensity, ncc_gradient, ncc_all, dtm]}
       work_gsd_m: {type: number, exclusiveMinimum: 0}
       rotations: {type: integer, minimum: 1}
+      rotation_prior: {enum: [none, manhattan]}
+      prior_half_width_deg: {type: number, minimum: 0}
+      prior_step_deg: {type: number, exclusiveMinimum: 0}
+      prior_min_coherence: {type: number, minimum: 0, maximum: 1}
       scales: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
       heatmap_stride_px: {type: integer, minimum: 1}
       peaks: {type: integer, minimum: 0}

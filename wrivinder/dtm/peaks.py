@@ -33,8 +33,12 @@ def refine_peak(maps, s: int, r: int, y: int, x: int):
     dx = _parabola_offset(sc[s, r, y, x - 1], sc[s, r, y, x], sc[s, r, y, x + 1]) if 0 < x < W - 1 else 0.0
     dy = _parabola_offset(sc[s, r, y - 1, x], sc[s, r, y, x], sc[s, r, y + 1, x]) if 0 < y < H - 1 else 0.0
     rot = maps.rotations_deg
-    step = 360.0 / R if R > 1 else 0.0
-    dr = _parabola_offset(sc[s, (r - 1) % R, y, x], sc[s, r, y, x], sc[s, (r + 1) % R, y, x]) if R > 2 else 0.0
+    dr, step = 0.0, 0.0
+    if R > 2:  # between evenly spaced neighbouring angles only (a prior may leave gaps)
+        left, right = (rot[r] - rot[(r - 1) % R]) % 360, (rot[(r + 1) % R] - rot[r]) % 360
+        if abs(left - right) < 1e-6:
+            step = right
+            dr = _parabola_offset(sc[s, (r - 1) % R, y, x], sc[s, r, y, x], sc[s, (r + 1) % R, y, x])
     factor = maps.scale_factors[s]
     if 0 < s < S - 1:
         ds = _parabola_offset(sc[s - 1, r, y, x], sc[s, r, y, x], sc[s + 1, r, y, x])

@@ -27,6 +27,10 @@ class DtmSettings:
     backend: str = "ncc"  # ncc | ncc_intensity | ncc_gradient | dtm
     work_gsd_m: float = 0.3  # matching resolution; the tile is resampled to it
     rotations: int = 36  # search angles over the full turn (the zenith x axis knows no north)
+    rotation_prior: str = "none"  # none | manhattan: only angles that align the dominant directions
+    prior_half_width_deg: float = 6.0  # manhattan: angles within this of each quarter-turn alignment
+    prior_step_deg: float = 3.0
+    prior_min_coherence: float = 0.1  # below this in either image, the full turn is searched
     scales: tuple = (0.9, 1.0, 1.1)  # x the metric stage's footprint scale
     heatmap_stride_px: int = 4  # satellite-pixel grid of dtm_heatmap.npy
     peaks: int = 5  # reported besides the best, each at least a template radius apart

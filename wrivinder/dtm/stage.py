@@ -14,6 +14,7 @@ from ..io import atomic_path, read_json, write_json
 from ..scene import load_satellite
 from .images import resample_tile
 from .ncc import MODES, ncc_score_maps
+from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks
 from .picture import heatmap_picture
 from .settings import DtmSettings
@@ -49,7 +50,14 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
     """Score maps and peaks of one render on one tile (satellite pixels in the peaks)."""
     work_per_sat = sat_gsd_m / settings.work_gsd_m
     tile = resample_tile(sat_rgb, work_per_sat)
-    rotations = np.arange(settings.rotations) * 360.0 / settings.rotations
+    rotations, orientation = None, {"used": False}
+    if settings.rotation_prior == "manhattan":
+        rotations, orientation = manhattan_rotations(rgba[..., :3].astype(np.float32) / 255,
+                                                     (rgba[..., 3] > 127).astype(np.float32), tile,
+                                                     settings.prior_half_width_deg, settings.prior_step_deg,
+                                                     settings.prior_min_coherence)
+    if rotations is None:
+        rotations = np.arange(settings.rotations) * 360.0 / settings.rotations
     factors = np.asarray(settings.scales, float)
     with tqdm(total=len(rotations) * len(factors), desc=f"dtm {settings.backend}", unit="template",
               mininterval=5, disable=None) as progress:
@@ -58,7 +66,8 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
     searched = apply_prior(maps, grid, work_per_sat, settings.prior)
     radius = 0.5 * min(rgba.shape[:2]) * sat_per_zen * work_per_sat
     peaks = find_peaks(maps, work_per_sat, sat_per_zen, (rgba.shape[1], rgba.shape[0]), settings.peaks, radius)
-    return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched, **training}
+    return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched,
+                         "rotation_prior": {"kind": settings.rotation_prior, **orientation}, **training}
 
 
 def run_dtm(zenith_png, footprint_json, satellite, heatmap_npy, heatmap_png, dtm_json, settings: DtmSettings) -> dict:
