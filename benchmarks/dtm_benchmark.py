@@ -46,14 +46,31 @@ VARIANTS = {  # name -> overrides of config's dtm section
     "ncc_manhattan": {"backend": "ncc", "rotation_prior": "manhattan"},
     "ncc_gradient_manhattan": {"backend": "ncc_gradient", "rotation_prior": "manhattan"},
     "dtm_manhattan": {"backend": "dtm", "rotation_prior": "manhattan"},
+    # a user who knows roughly where: a 25 m circle whose centre is 10 m from the truth
+    "ncc_prior_25m": {"backend": "ncc", "prior_radius_m": 25.0},
+    "dtm_prior_25m": {"backend": "dtm", "prior_radius_m": 25.0},
     "dtm": {"backend": "dtm"},
     "dtm_no_degradation": {"backend": "dtm", "train": {"degrade": False}},
     "dtm_untrained": {"backend": "dtm", "train": {"steps": 0}},
 }
 
 
-def variant_settings(config: dict, overrides: dict):
+PRIOR_OFFSET_M = 10.0
+
+
+def rough_prior(truth, grid, gsd: float, radius_m: float, seed: int) -> dict:
+    """A prior circle around a point PRIOR_OFFSET_M from the true centre, seeded direction."""
+    angle = np.random.default_rng(seed).uniform(0, 2 * np.pi)
+    centre = np.asarray(truth.centre_px) + PRIOR_OFFSET_M / gsd * np.array([np.cos(angle), np.sin(angle)])
+    lon, lat = grid.pixel_to_lonlat([centre[0]], [centre[1]])
+    return {"lat": float(lat[0]), "lon": float(lon[0]), "radius_m": radius_m}
+
+
+def variant_settings(config: dict, overrides: dict, prior=None):
     base = dtm_settings(config)
+    overrides = {k: v for k, v in overrides.items() if k != "prior_radius_m"}
+    if prior is not None:
+        overrides["prior"] = prior
     merged = {**base, **{k: v for k, v in overrides.items() if k != "train"},
               "train": {**base["train"], **overrides.get("train", {})}}
     return dtm_settings_from(merged)
@@ -73,7 +90,9 @@ def score_scene(config: dict, scene: str, variants) -> list[dict]:
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
     records = []
     for name in variants:
-        settings = variant_settings(config, VARIANTS[name])
+        radius = VARIANTS[name].get("prior_radius_m")
+        prior = rough_prior(truth, sat.grid, gsd, radius, config["seed"]) if radius else None
+        settings = variant_settings(config, VARIANTS[name], prior)
         t0 = time.perf_counter()
         _, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
         seconds = time.perf_counter() - t0

@@ -1,0 +1,231 @@
+"""Fine alignment benchmark: the geolocate stage with fine alignment on vs off, started from
+seeded perturbations of the true placement.
+
+    .venv/bin/python benchmarks/fine_alignment_benchmark.py synth_density_01 synth_density_02 [--trials 24]
+
+Needs each scene's zenith render, footprint, SfM model and splats (`snakemake --cores 2
+results/<scene>/footprint.json`) and the scene's satellite.tif + cameras_gt.csv; no dtm.json:
+the start placements are the true placement (SfM cameras fitted to cameras_gt.csv, as in
+dtm_benchmark.py) moved by a seeded perturbation. Trial k shifts the centre by
+OFFSETS_M[(k // 8) % 3] towards compass direction 45 deg x (k % 8) and turns / rescales it by
+a seeded draw from +-ROTATIONS_DEG / +-SCALE_CHANGES, so 24 trials cover every
+(direction, offset) once.
+
+Per trial the stage itself (`run_geolocate`) runs twice on a dtm.json holding the start
+placement, in a temporary folder: once with config.yaml's fine settings (refine_placement,
+then correspondences, model -> world similarity, camera GPS) and once with
+`fine.backend: none`. Placement errors (centre, rotation, scale against the truth) and the
+cameras' mean geolocation error against cameras_gt.csv (wrivinder.metrics) are recorded for
+both, with whether the refinement was accepted and its seconds. An unperturbed reference
+(start = truth) is run too. Appends one record per scene to
+benchmarks/results/fine_alignment.jsonl with the machine, and prints a summary table.
+"""
+
+import argparse
+import dataclasses
+import datetime
+import json
+import logging
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import cv2  # noqa: F401
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG  # noqa: E402
+from sfm_benchmark import machine, scene_dir  # noqa: E402
+
+from wrivinder.config import geolocate_settings, geolocate_settings_from  # noqa: E402
+from wrivinder.geolocate.stage import run_geolocate  # noqa: E402
+from wrivinder.io import read_json, write_json  # noqa: E402
+from wrivinder.metrics import geolocation_errors, load_predictions, load_scene_ground_truth  # noqa: E402
+from wrivinder.placement import Placement, placement_error, wrap_degrees  # noqa: E402
+from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402
+from wrivinder.splat.views import load_reconstruction  # noqa: E402
+from wrivinder.truth import true_placement  # noqa: E402
+from wrivinder.world2model import camera_centres  # noqa: E402
+from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
+
+OFFSETS_M = (1.0, 2.0, 3.0)
+DIRECTIONS = 8  # compass directions, 45 degrees apart (0 = north, clockwise)
+ROTATIONS_DEG = (2.0, 4.0)  # drawn with a random sign
+SCALE_CHANGES = (0.02, 0.04)  # ditto
+
+
+def perturbations(trials: int, seed: int) -> list[dict]:
+    """The seeded start perturbations (the same for every scene)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(trials):
+        out.append({"direction_deg": 360.0 / DIRECTIONS * (k % DIRECTIONS),
+                    "offset_m": OFFSETS_M[(k // DIRECTIONS) % len(OFFSETS_M)],
+                    "rotation_deg": float(rng.choice(ROTATIONS_DEG) * rng.choice([-1, 1])),
+                    "scale_change": float(rng.choice(SCALE_CHANGES) * rng.choice([-1, 1]))})
+    return out
+
+
+def perturb(truth: Placement, p: dict, metres_per_sat_px: float) -> Placement:
+    """``truth`` moved ``offset_m`` towards ``direction_deg`` (north up: satellite y grows south),
+    turned and rescaled."""
+    a = np.radians(p["direction_deg"])
+    d = p["offset_m"] / metres_per_sat_px * np.array([np.sin(a), -np.cos(a)])
+    return Placement((truth.centre_px[0] + d[0], truth.centre_px[1] + d[1]),
+                     float(wrap_degrees(truth.rotation_deg + p["rotation_deg"])),
+                     truth.scale * (1 + p["scale_change"]), truth.zenith_size)
+
+
+def camera_error(predicted_csv, gt) -> dict:
+    e = geolocation_errors(load_predictions(predicted_csv), gt)
+    return {k: e[k] for k in ("evaluated", "mean_m", "p67_m", "median_m", "max_m", "centroid_m")}
+
+
+class Scene:
+    """A scene's inputs, the truth and a runner of the geolocate stage from any start placement."""
+
+    def __init__(self, config: dict, scene: str, tmp: Path):
+        self.results = REPO / "results" / scene
+        root = scene_dir(config, scene)
+        self.satellite = root / "satellite.tif"
+        missing = [p for p in (self.results / "zenith.png", self.results / "zenith.json",
+                               self.results / "footprint.json", self.results / "sparse",
+                               self.results / "splat.ply", self.satellite, root / "cameras_gt.csv") if not p.exists()]
+        if missing:
+            raise SystemExit(f"{scene}: missing {', '.join(map(str, missing))} "
+                             f"(snakemake --cores 2 results/{scene}/footprint.json)")
+        frame = ZenithFrame.from_dict(read_json(self.results / "zenith.json")["zenith"])
+        centres = camera_centres(load_reconstruction(self.results / "sparse"))
+        sat = load_satellite(self.satellite)
+        self.truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)),
+                                    sat.grid, config["world2model"]["ransac_max_error_m"])
+        self.gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))  # as dtm_benchmark.py
+        self.gt, _ = load_scene_ground_truth(root, root / "cameras_gt.csv")
+        self.tmp = tmp
+
+    def geolocate(self, start: Placement, settings) -> tuple[dict, dict]:
+        """run_geolocate from ``start``: its report and the cameras' errors."""
+        t = self.tmp
+        write_json(t / "dtm.json", {"best": start.as_dict()})
+        report = run_geolocate(t / "dtm.json", self.results / "zenith.png", self.results / "zenith.json",
+                               self.results / "footprint.json", self.results / "sparse", self.results / "splat.ply",
+                               self.satellite, t / "cameras_gps.csv", t / "cameras.geojson", t / "geolocate.json",
+                               settings)
+        return report, camera_error(t / "cameras_gps.csv", self.gt)
+
+    def trial(self, start: Placement, on, off) -> dict:
+        t0 = time.perf_counter()
+        report_on, cameras_on = self.geolocate(start, on)
+        report_off, cameras_off = self.geolocate(start, off)
+        fine = report_on["fine_alignment"]
+        refined = Placement.from_dict(report_on["placement"])
+        return {"start": start.as_dict(), "placement": refined.as_dict(),
+                "before": placement_error(start, self.truth, self.gsd),
+                "after": placement_error(refined, self.truth, self.gsd),
+                "accepted": fine["accepted"], "reason": fine["reason"], "fine_seconds": fine["seconds"],
+                "score_before": fine["score_before"]["score"],
+                "score_after": (fine["score_after"] or {}).get("score"), "change": fine["change"],
+                "cameras_before": cameras_off, "cameras_after": cameras_on,
+                "stage_seconds": {"fine_on": report_on["seconds"], "fine_off": report_off["seconds"]},
+                "seconds": time.perf_counter() - t0}
+
+
+def ok(e: dict) -> bool:
+    return e["centre_error_m"] <= CENTRE_OK_M and e["rotation_error_deg"] <= ROTATION_OK_DEG
+
+
+def summarise(trials: list[dict]) -> dict:
+    def col(side, key):
+        return np.array([t[side][key] for t in trials], float)
+
+    out = {}
+    for side in ("before", "after"):
+        c, r, s = col(side, "centre_error_m"), col(side, "rotation_error_deg"), col(side, "scale_ratio")
+        cam = np.array([t[f"cameras_{side}"]["mean_m"] for t in trials])
+        out[side] = {"centre_median_m": float(np.median(c)), "centre_p90_m": float(np.percentile(c, 90)),
+                     "rotation_median_deg": float(np.median(r)), "rotation_p90_deg": float(np.percentile(r, 90)),
+                     "scale_error_median": float(np.median(np.abs(s - 1))),
+                     "within_3m_5deg": float(np.mean([ok(t[side]) for t in trials])),
+                     "camera_mean_error_m": float(np.mean(cam)), "camera_mean_error_median_m": float(np.median(cam))}
+    out["accepted"] = float(np.mean([t["accepted"] for t in trials]))
+    out["improved_centre"] = float(np.mean(col("after", "centre_error_m") < col("before", "centre_error_m")))
+    out["fine_seconds_median"] = float(np.median([t["fine_seconds"] for t in trials]))
+    return out
+
+
+def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
+    base = geolocate_settings(config)
+    on = geolocate_settings_from(base)
+    off = geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}})
+    with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
+        s = Scene(config, scene, Path(tmp))
+        reference = s.trial(s.truth, on, off)
+        print(f"{scene}: truth centre ({s.truth.centre_px[0]:.1f}, {s.truth.centre_px[1]:.1f}) px, rotation "
+              f"{s.truth.rotation_deg:.2f} deg; from the truth: "
+              f"fine {'accepted' if reference['accepted'] else 'refused'}, moves it "
+              f"{reference['after']['centre_error_m']:.2f} m / {reference['after']['rotation_error_deg']:.2f} deg; "
+              f"camera mean error {reference['cameras_before']['mean_m']:.3f} m (off) -> "
+              f"{reference['cameras_after']['mean_m']:.3f} m (on)", flush=True)
+        rows = []
+        for k, p in enumerate(perturbations(trials, seed)):
+            row = {"trial": k, "perturbation": p, **s.trial(perturb(s.truth, p, s.gsd), on, off)}
+            b, a = row["before"], row["after"]
+            print(f"  {k:3d} dir {p['direction_deg']:5.1f} {p['offset_m']:.0f} m {p['rotation_deg']:+.0f} deg "
+                  f"{p['scale_change']:+.0%}: centre {b['centre_error_m']:5.2f} -> {a['centre_error_m']:5.2f} m, "
+                  f"rotation {b['rotation_error_deg']:5.2f} -> {a['rotation_error_deg']:5.2f} deg, scale "
+                  f"{b['scale_ratio'] - 1:+.3f} -> {a['scale_ratio'] - 1:+.3f}, "
+                  f"{'accepted' if row['accepted'] else 'refused '}, cameras {row['cameras_before']['mean_m']:5.2f} "
+                  f"-> {row['cameras_after']['mean_m']:5.2f} m, {row['fine_seconds']:4.1f} s", flush=True)
+            rows.append(row)
+        truth = s.truth.as_dict()
+    return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "trials": trials,
+            "seed": seed, "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --trials {trials} "
+                                     f"--seed {seed}",
+            "settings": dataclasses.asdict(on.fine), "truth": truth, "summary": summarise(rows),
+            "reference_from_truth": reference, "results": rows, "machine": machine()}
+
+
+def print_table(records: list[dict]):
+    print("\n| scene | trials | centre median / p90 before (m) | after (m) | rotation median / p90 before (deg) "
+          "| after (deg) | median abs. scale error before / after | within 3 m & 5 deg before / after | accepted "
+          "| camera mean error before / after (m) | camera error from truth (m) | fine s (median) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in records:
+        s, b, a = r["summary"], r["summary"]["before"], r["summary"]["after"]
+        ref = r["reference_from_truth"]
+        print(f"| {r['scene']} | {r['trials']} | {b['centre_median_m']:.2f} / {b['centre_p90_m']:.2f} "
+              f"| {a['centre_median_m']:.2f} / {a['centre_p90_m']:.2f} "
+              f"| {b['rotation_median_deg']:.2f} / {b['rotation_p90_deg']:.2f} "
+              f"| {a['rotation_median_deg']:.2f} / {a['rotation_p90_deg']:.2f} "
+              f"| {b['scale_error_median']:.1%} / {a['scale_error_median']:.1%} "
+              f"| {b['within_3m_5deg']:.0%} / {a['within_3m_5deg']:.0%} | {s['accepted']:.0%} "
+              f"| {b['camera_mean_error_m']:.2f} / {a['camera_mean_error_m']:.2f} "
+              f"| {ref['cameras_before']['mean_m']:.2f} | {s['fine_seconds_median']:.1f} |")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenes", nargs="+")
+    parser.add_argument("--trials", type=int, default=24, help="start perturbations per scene (default 24)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the rotation / scale draws")
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.WARNING)
+    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    out = REPO / "benchmarks" / "results" / "fine_alignment.jsonl"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    records = []
+    for scene in args.scenes:
+        record = score_scene(config, scene, args.trials, args.seed)
+        with out.open("a") as f:
+            f.write(json.dumps(record, default=float) + "\n")
+        records.append(record)
+    print_table(records)
+
+
+if __name__ == "__main__":
+    main()
