@@ -47,12 +47,22 @@ zenith:
   pixel_gsd_fraction: 0.5      # zenith pixel = half the satellite's ground sampling distance
   default_pixel_m: 0.1         # scenes without a satellite tile
   ground_band_frac: 0.35       # render splats within 0.35 x camera height of the ground plane
+  segmentation:                # which SfM points are ground (README: Learned backends)
+    backend: geometric         # geometric (plane below the cameras) | learned (needs weights; else geometric, logged)
+    weights: null              # local transformers segmentation checkpoint folder; never downloaded
+    downscale: 2.0             # photos read at 1/2 size before the model's own resizing
+    ground_classes: null       # label names that are ground; null: the paper's (road, sidewalk, grass, ...)
 
 metric:
-  backend: camera_height       # camera_height | known (a monocular-depth backend is not built yet)
+  backend: camera_height       # camera_height | known | mono_depth (needs depth_weights)
   camera_height_m: 1.65        # ground photos are taken 1.4-1.9 m up
   height_tolerance: 0.25
   known_metres_per_unit: null  # with backend: known
+  depth_weights: null          # backend mono_depth: local metric-depth transformers checkpoint folder
+  depth_downscale: 2.0         # photos read at 1/2 size before the model's own resizing
+  depth_inlier_threshold: 0.15 # a depth pair agrees with scale s when |d - s z| < 0.15 s z
+  depth_ransac_iterations: 200 # per photo
+  depth_min_pairs: 20          # photos seeing fewer SfM points are left out
 
 world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity

@@ -19,6 +19,12 @@ dependencies:
       - open3d-cpu==0.20.0
       - rasterio==1.4.4
       - pyproj==3.7.2
+      - transformers==5.23.0
+      - huggingface-hub==2.7.0
+      - safetensors==0.8.0
+      - tokenizers==0.23.3
+      - regex==2026.12.10
+      - typer==0.29.3
       - snakemake==9.27.1
       - snakemake-executor-plugin-cluster-generic==1.0.9
       - snakemake-executor-plugin-slurm==2.8.0

@@ -5,11 +5,26 @@ def optional_satellite(wildcards):
     return scene_files(wildcards).get("satellite", [])
 
 
+# The learned backends' extra inputs exist only when config selects them (with local
+# weights): otherwise these are empty and the default rules' inputs are as they always were.
+def segmentation_photos(wildcards):
+    return scene_images(wildcards) if wcfg.segmentation_needs_photos(config) else []
+
+
+def mono_depth_sparse(wildcards):
+    return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(config) else []
+
+
+def mono_depth_photos(wildcards):
+    return scene_images(wildcards) if wcfg.mono_depth_enabled(config) else []
+
+
 rule zenith:
     input:
         sparse="results/{scene}/sparse",
         splat="results/{scene}/splat.ply",
         satellite=optional_satellite,
+        images=segmentation_photos,
     output:
         png="results/{scene}/zenith.png",
         points_png="results/{scene}/zenith_points.png",
@@ -35,6 +50,8 @@ rule metric:
         zenith="results/{scene}/zenith.json",
         zenith_png="results/{scene}/zenith.png",
         satellite=optional_satellite,
+        sparse=mono_depth_sparse,
+        images=mono_depth_photos,
     output:
         "results/{scene}/footprint.json",
     params:

@@ -63,14 +63,27 @@ properties:
       default_pixel_m: {type: number, exclusiveMinimum: 0}
       ground_band_frac: {type: number, exclusiveMinimum: 0}
       max_pixels: {type: integer, minimum: 64}
+      segmentation:
+        type: object
+        additionalProperties: false
+        properties:
+          backend: {enum: [geometric, learned]}
+          weights: {type: [string, "null"]}
+          downscale: {type: number, minimum: 1}
+          ground_classes: {type: [array, "null"], minItems: 1, items: {type: string}}
   metric:
     type: object
     additionalProperties: false
     properties:
-      backend: {enum: [camera_height, known]}
+      backend: {enum: [camera_height, known, mono_depth]}
       camera_height_m: {type: number, exclusiveMinimum: 0}
       height_tolerance: {type: number, exclusiveMinimum: 0}
       known_metres_per_unit: {type: [number, "null"], exclusiveMinimum: 0}
+      depth_weights: {type: [string, "null"]}
+      depth_downscale: {type: number, minimum: 1}
+      depth_inlier_threshold: {type: number, exclusiveMinimum: 0, maximum: 1}
+      depth_ransac_iterations: {type: integer, minimum: 1}
+      depth_min_pairs: {type: integer, minimum: 1}
   world2model:
     type: object
     additionalProperties: false

@@ -1,8 +1,9 @@
-"""Rule metric: zenith.json (+ satellite) -> footprint.json."""
+"""Rule metric: zenith.json (+ satellite) (+ sparse/ and photos, backend mono_depth only) -> footprint.json."""
 from wrivinder.logs import logging_to
 from wrivinder.metric.footprint import run_metric
 from wrivinder.zenith.settings import MetricSettings
 
 with logging_to(snakemake.log[0]):
     run_metric(snakemake.input.zenith, snakemake.input.zenith_png, snakemake.input.satellite or None,
-               snakemake.output[0], MetricSettings(**snakemake.params.settings))
+               snakemake.output[0], MetricSettings(**snakemake.params.settings),
+               sparse_dir=snakemake.input.sparse or None, images_dir=snakemake.input.images or None)

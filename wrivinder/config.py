@@ -12,7 +12,7 @@ from .scene import LAYOUT_HELP, SceneLayout
 from .sfm.settings import SfmSettings
 from .splat.settings import DensifySettings, SplatSettings
 from .synthetic.settings import SyntheticSettings
-from .zenith.settings import MetricSettings, ZenithSettings
+from .zenith.settings import MetricSettings, SegmentationSettings, ZenithSettings
 
 
 class SceneNotFound(InputError):
@@ -93,13 +93,59 @@ def splat_settings_from(values: dict) -> SplatSettings:
     return _pick(SplatSettings, values, densify=_pick(DensifySettings, densify))
 
 
+def _without_defaults(values: dict, cls, keys) -> dict:
+    """``values`` less those of ``keys`` still at their defaults. The learned backends' keys
+    enter a rule's params only when set, so results made before they existed do not rerun."""
+    defaults = vars(cls())
+    return {k: v for k, v in values.items() if k not in keys or v != defaults[k]}
+
+
 def zenith_settings(config: dict) -> dict:
-    return vars(_pick(ZenithSettings, config["zenith"], seed=config["seed"],
-                      camera_height_m=config["metric"]["camera_height_m"]))
+    """Plain dict of the zenith stage's settings; ``segmentation`` only when not the default."""
+    section = dict(config["zenith"])
+    segmentation = vars(_pick(SegmentationSettings, section.pop("segmentation", None) or {}))
+    values = vars(_pick(ZenithSettings, section, seed=config["seed"],
+                        camera_height_m=config["metric"]["camera_height_m"]))
+    values.pop("segmentation")
+    if segmentation != vars(SegmentationSettings()):
+        values["segmentation"] = segmentation
+    return values
+
+
+def zenith_settings_from(values: dict) -> ZenithSettings:
+    values = dict(values)
+    segmentation = dict(values.pop("segmentation", None) or {})
+    if segmentation.get("ground_classes") is not None:
+        segmentation["ground_classes"] = tuple(segmentation["ground_classes"])
+    return _pick(ZenithSettings, values, segmentation=_pick(SegmentationSettings, segmentation))
+
+
+def segmentation_needs_photos(config: dict) -> bool:
+    """The learned ground segmentation runs (backend learned with weights): the zenith rule reads the photos."""
+    seg = config.get("zenith", {}).get("segmentation") or {}
+    return seg.get("backend") == "learned" and bool(seg.get("weights"))
+
+
+MONO_DEPTH_KEYS = ("depth_weights", "depth_downscale", "depth_inlier_threshold", "depth_ransac_iterations",
+                   "depth_min_pairs", "seed")
 
 
 def metric_settings(config: dict) -> dict:
-    return vars(_pick(MetricSettings, config["metric"]))
+    """Plain dict of the metric stage's settings. ``backend: mono_depth`` without
+    ``metric.depth_weights`` is an error here, when the workflow is read."""
+    section = config["metric"]
+    if section.get("backend") == "mono_depth":
+        if not section.get("depth_weights"):
+            raise ValueError("config metric.backend is mono_depth but metric.depth_weights is not set: give the "
+                             "local folder of a metric-depth transformers checkpoint (nothing is downloaded), "
+                             "or use backend camera_height")
+        return vars(_pick(MetricSettings, section, seed=config["seed"]))
+    return _without_defaults(vars(_pick(MetricSettings, section)), MetricSettings, MONO_DEPTH_KEYS)
+
+
+def mono_depth_enabled(config: dict) -> bool:
+    """The metric rule reads the SfM model and photos only for ``backend: mono_depth``."""
+    return config.get("metric", {}).get("backend") == "mono_depth"
 
 
 def scenes_with_data(config: dict, registry_base: Path = Path(".")) -> list[str]:

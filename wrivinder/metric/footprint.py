@@ -17,9 +17,19 @@ from .scale import scale_from_camera_heights, scale_from_known
 log = logging.getLogger(__name__)
 
 
-def estimate_scale(zenith: dict, settings: MetricSettings):
+BACKENDS = ("camera_height", "known", "mono_depth")
+
+
+def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None):
+    """The configured backend's scale; ``mono_depth`` also reads the SfM model and photos."""
+    if settings.backend not in BACKENDS:
+        raise ValueError(f"metric.backend must be one of {BACKENDS}, got {settings.backend!r}")
     if settings.backend == "known":
         return scale_from_known(settings.known_metres_per_unit)
+    if settings.backend == "mono_depth":
+        from .depth import scale_from_mono_depth  # transformers only here
+
+        return scale_from_mono_depth(sparse_dir, images_dir, settings)
     heights = np.asarray(zenith["camera_heights_units"], float)
     return scale_from_camera_heights(heights, settings.camera_height_m, settings.height_tolerance)
 
@@ -32,10 +42,11 @@ def coverage_box(alpha: np.ndarray, threshold: float = 0.5):
     return [int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1]
 
 
-def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: MetricSettings) -> dict:
+def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: MetricSettings, sparse_dir=None,
+               images_dir=None) -> dict:
     zenith = read_json(zenith_json)
     frame = ZenithFrame.from_dict(zenith["zenith"])
-    scale = estimate_scale(zenith, settings)
+    scale = estimate_scale(zenith, settings, sparse_dir, images_dir)
     metres_per_px = frame.units_per_pixel * scale.metres_per_unit
     alpha = cv2.imread(str(zenith_png), cv2.IMREAD_UNCHANGED)[..., 3].astype(np.float32) / 255
     box = coverage_box(alpha)

@@ -68,3 +68,30 @@ def camera_poses(rec: pycolmap.Reconstruction) -> tuple[np.ndarray, np.ndarray]:
     R = np.array([rec.image(i).cam_from_world().rotation.matrix() for i in ids]).reshape(-1, 3, 3)
     centres = np.array([rec.image(i).projection_center() for i in ids]).reshape(-1, 3)
     return R, centres
+
+
+@dataclass
+class Observations:
+    """Where one registered photo sees the model's 3-D points."""
+    name: str
+    width: int  # the camera's image size, the frame of ``xy``
+    height: int
+    cam_from_world: np.ndarray  # (3, 4)
+    point_index: np.ndarray  # (K,) rows of sparse_points()
+    xy: np.ndarray  # (K, 2) COLMAP pixel coordinates (pixel centres at +0.5) in the photo as taken
+
+
+def image_observations(rec: pycolmap.Reconstruction) -> list[Observations]:
+    """The tracks of the model by photo (registered photos, by image id), indexed like sparse_points()."""
+    row = {pid: i for i, pid in enumerate(rec.points3D.keys())}  # same order as sparse_points()
+    out = []
+    for image_id in sorted(rec.reg_image_ids()):
+        image = rec.image(image_id)
+        camera = rec.cameras[image.camera_id]
+        points2D = image.points2D
+        idxs = image.get_observation_point2D_idxs()
+        index = np.array([row[points2D[k].point3D_id] for k in idxs], np.int64)
+        xy = np.array([points2D[k].xy for k in idxs], np.float64).reshape(-1, 2)
+        out.append(Observations(image.name, int(camera.width), int(camera.height),
+                                np.asarray(image.cam_from_world().matrix(), np.float64), index, xy))
+    return out

@@ -4,6 +4,16 @@ from dataclasses import dataclass
 
 
 @dataclass(frozen=True)
+class SegmentationSettings:
+    """Which SfM points are ground: ``geometric`` (plane below the cameras, no model) or
+    ``learned`` (a local transformers semantic-segmentation checkpoint in ``weights``)."""
+    backend: str = "geometric"  # geometric | learned (falls back to geometric, logged, without weights)
+    weights: str | None = None  # local checkpoint folder; nothing is downloaded
+    downscale: float = 2.0  # photos read at 1/downscale before the model's own resizing
+    ground_classes: tuple[str, ...] | None = None  # label names that are ground; None: the paper's list
+
+
+@dataclass(frozen=True)
 class ZenithSettings:
     camera_height_m: float = 1.65  # prior, only to pick the pixel size here
     pixel_gsd_fraction: float = 0.5  # zenith pixel = this x satellite ground sampling distance
@@ -11,11 +21,18 @@ class ZenithSettings:
     ground_band_frac: float = 0.35  # render Gaussians within this x camera height of the ground
     max_pixels: int = 4096
     seed: int = 0
+    segmentation: SegmentationSettings = SegmentationSettings()
 
 
 @dataclass(frozen=True)
 class MetricSettings:
-    backend: str = "camera_height"  # camera_height | known (monocular depth: not built yet)
+    backend: str = "camera_height"  # camera_height | known | mono_depth (local metric-depth weights)
     camera_height_m: float = 1.65
     height_tolerance: float = 0.25
     known_metres_per_unit: float | None = None
+    depth_weights: str | None = None  # backend mono_depth: local transformers depth checkpoint folder
+    depth_downscale: float = 2.0  # photos read at 1/downscale before the model's own resizing
+    depth_inlier_threshold: float = 0.15  # |d - s z| / (s z) below this: a depth pair agrees with scale s
+    depth_ransac_iterations: int = 200  # per photo, one pair per hypothesis
+    depth_min_pairs: int = 20  # photos seeing fewer SfM points are left out
+    seed: int = 0

@@ -1,5 +1,6 @@
-"""The zenith stage: vertical and ground from the SfM model, then the splats rendered
-straight down (RGBA, alpha = coverage) and the sparse points in the same view."""
+"""The zenith stage: vertical and ground from the SfM model (optionally with learned ground
+labels, zenith/segment.py), then the splats rendered straight down (RGBA, alpha = coverage)
+and the sparse points in the same view."""
 
 import logging
 import time
@@ -17,6 +18,7 @@ from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
 from ..splat.views import camera_poses, load_reconstruction, sparse_points
 from .frame import make_frame
+from .segment import segment_ground
 from .settings import ZenithSettings
 from .vertical import find_vertical
 
@@ -39,13 +41,29 @@ def render_points(frame, points, colours) -> np.ndarray:
     return img
 
 
-def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_out, settings: ZenithSettings) -> dict:
-    t0 = time.perf_counter()
+def find_ground(rec, xyz, centres, R, images_dir, settings: ZenithSettings):
+    """(Vertical, segmentation report): geometric ground, or learned labels intersected with
+    the plane band; learned labels that give no plane fall back to geometric (reported)."""
     rng = np.random.default_rng(settings.seed)
+    labels = segment_ground(settings.segmentation, rec, images_dir, len(xyz))
+    if labels.mask is not None:
+        try:
+            return find_vertical(xyz, centres, R, rng, semantic=labels.mask), labels.report
+        except ValueError as err:
+            reason = f"learned ground labels give no ground plane ({err}): geometric ground used"
+            log.warning("zenith: %s", reason)
+            labels.report.update(backend="geometric", reason=reason)
+            rng = np.random.default_rng(settings.seed)
+    return find_vertical(xyz, centres, R, rng), labels.report
+
+
+def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_out, settings: ZenithSettings,
+               images_dir=None) -> dict:
+    t0 = time.perf_counter()
     rec = load_reconstruction(sparse_dir)
     xyz, rgb = sparse_points(rec)
     R, centres = camera_poses(rec)
-    vertical = find_vertical(xyz, centres, R, rng)
+    vertical, segmentation = find_ground(rec, xyz, centres, R, images_dir, settings)
     provisional = scale_from_camera_heights(vertical.camera_heights, settings.camera_height_m)
     pixel_m = settings.default_pixel_m
     if satellite is not None and Path(satellite).is_file():
@@ -79,6 +97,7 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
                            "why": "the candidate whose smallest/middle eigenvalue ratio is lower is better defined"},
               "ground_plane": {"normal_model": vertical.up, "offset_model": vertical.ground_offset,
                                "points": int(vertical.ground_mask.sum()), "of_points": len(xyz)},
+              "segmentation": segmentation,
               "zenith": frame.as_dict(), "camera_height_median_units": cam_height,
               "camera_heights_units": vertical.camera_heights,
               "provisional_scale": provisional.as_dict(), "pixel_m_target": pixel_m,

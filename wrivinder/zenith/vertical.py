@@ -1,11 +1,12 @@
-"""Which way is up, and which SfM points are ground, with no learned model.
+"""Which way is up, and which SfM points are ground (no learned model needed).
 
 Photos are taken upright from 1.4-2 m above the ground, so (1) the cameras' own image-up
 vectors give a first vertical, (2) the ground is a plane below every camera at about the
 same height, and (3) the camera centres lie on a second plane parallel to it. The
 paper's PCA rule (smallest-variance axis of ground points and camera centres, sign from
 the cameras) and a joint fit of the two parallel planes are both computed; the one with
-the clearer smallest eigenvalue (better conditioned) is used, and both are reported."""
+the clearer smallest eigenvalue (better conditioned) is used, and both are reported.
+A learned segmentation (zenith/segment.py) can restrict the ground candidates."""
 
 from dataclasses import dataclass
 
@@ -72,15 +73,25 @@ def _ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_
     return best
 
 
-def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refine=3) -> Vertical:
-    """Ground plane and vertical from SfM points and camera poses (model units throughout)."""
+def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refine=3, semantic=None) -> Vertical:
+    """Ground plane and vertical from SfM points and camera poses (model units throughout).
+
+    ``semantic``: optional (N,) bool, points a segmentation model labels ground. The plane
+    is then searched and refined among those points only, and the ground is their
+    intersection with the plane band (a mislabelled point off the plane, or an unlabelled
+    one on it, is not ground). Without it, every point is a candidate (geometric ground)."""
+    semantic = None if semantic is None else np.asarray(semantic, bool)
     hint = camera_up_prior(R_cam_from_world)
     # ground candidates: points below the cameras, within a generous band
     spread = np.median(np.linalg.norm(centres - np.median(centres, 0), axis=1)) + 1e-9
     heights = (points - centres.mean(0)) @ hint
-    below = points[(heights < 0) & (heights > -3 * spread)]
+    candidates = (heights < 0) & (heights > -3 * spread)
+    if semantic is not None:
+        candidates &= np.asarray(semantic, bool)
+    below = points[candidates]
     if len(below) < 10:
-        raise ValueError(f"only {len(below)} SfM points lie below the cameras; no ground plane to find")
+        which = "labelled ground " if semantic is not None else ""
+        raise ValueError(f"only {len(below)} {which}SfM points lie below the cameras; no ground plane to find")
     # the camera height is about 1/10 of the camera spread in typical captures; refine below
     cam_height = max(float(np.median(-heights[heights < 0])), 1e-6)
     plane = _ransac_plane(below, hint, inlier_frac * cam_height, rng)
@@ -90,6 +101,10 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
     for _ in range(refine):
         cam_height = float(np.median(centres @ up - offset))
         mask = np.abs(points @ up - offset) < inlier_frac * cam_height
+        if semantic is not None:
+            mask &= semantic
+            if mask.sum() < 3:
+                raise ValueError(f"only {mask.sum()} labelled ground SfM points lie on the ground plane")
         ground = points[mask]
         cands = {}
         cond = {}
@@ -100,4 +115,6 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
         offset = float(np.median(ground @ up))
     heights = centres @ up - offset
     mask = np.abs(points @ up - offset) < inlier_frac * float(np.median(heights))
+    if semantic is not None:
+        mask &= semantic
     return Vertical(up, method, cond, cands, offset, heights, mask)
