@@ -1,0 +1,39 @@
+"""The whole pipeline on the tiny synthetic scene, from rendering it to metrics.json, with
+the error bound it must reach (a short splat training keeps the test fast)."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+# What the tiny scene reaches today (tile 60 m, 12 photos): the placement search mistakes
+# the plaza for itself turned 180 degrees (benchmarks/README.md), so the bound is loose;
+# a broken chain (mirrored, unscaled, off the tile) lands 20-60 m away.
+MEAN_ERROR_BOUND_M = 12.0
+
+
+@pytest.mark.workflow
+def test_tiny_scene_end_to_end(tmp_path):
+    fast = tmp_path / "fast.yaml"
+    fast.write_text("splat: {iterations: 400, downscale: 4.0}\n")
+    command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
+               "--cores", "2", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
+               "results/synth_tiny/metrics.json", "results/synth_tiny/overlay.png"]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=900,
+                          env={**os.environ, "PYTHONPATH": str(REPO)})
+    assert done.returncode == 0, done.stderr[-3000:]
+    results = tmp_path / "results" / "synth_tiny"
+    metrics = json.loads((results / "metrics.json").read_text())["summary"]
+    assert metrics["world2model_m"] < 0.1
+    assert metrics["mean_m"] < MEAN_ERROR_BOUND_M and metrics["p67_m"] < 1.5 * MEAN_ERROR_BOUND_M, metrics
+    gps = (results / "cameras_gps.csv").read_text().splitlines()
+    assert gps[0] == "image,lat,lon,alt" and len(gps) == 13
+    features = json.loads((results / "cameras.geojson").read_text())["features"]
+    assert len(features) == 12 and features[0]["geometry"]["type"] == "Point"
+    assert json.loads((results / "dtm.json").read_text())["backend"] == "ncc"
+    assert (results / "overlay.png").stat().st_size > 10_000
