@@ -24,13 +24,12 @@ from .errors import InputError
 from .geodesy import LocalFrame, geodesic_distance_m
 from .ground_truth import scene_ground_truth
 from .io import read_json, write_json
-from .scene import list_images, load_ground_truth
+from .scene import list_images, load_ground_truth, read_camera_table
 from .world2model import MIN_REGISTERED_FRACTION, camera_centres, world2model
 
 log = logging.getLogger(__name__)
 
 PERCENTILE = 67.0
-PREDICTION_COLUMNS = ["image", "lat", "lon", "alt"]
 # stages that evaluate or report a run rather than compute it: not part of its run time
 REPORTING_STAGES = frozenset({"metrics", "overlay", "results_table"})
 
@@ -38,15 +37,7 @@ REPORTING_STAGES = frozenset({"metrics", "overlay", "results_table"})
 def load_predictions(path) -> pd.DataFrame:
     """cameras_gps.csv: image,lat,lon,alt for every registered camera."""
     path = Path(path)
-    try:
-        table = pd.read_csv(path)
-    except (FileNotFoundError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-        raise InputError(path, f"not a readable CSV ({err})") from err
-    missing = [c for c in PREDICTION_COLUMNS if c not in table.columns]
-    if missing:
-        raise InputError(path, f"missing column(s) {missing}; expected header {','.join(PREDICTION_COLUMNS)}")
-    table = table[PREDICTION_COLUMNS].copy()
-    table["image"] = table["image"].astype(str)
+    table = read_camera_table(path)
     for col in ("lat", "lon", "alt"):
         table[col] = pd.to_numeric(table[col], errors="coerce").astype(float)
     bad = table.loc[~np.isfinite(table[["lat", "lon"]]).all(axis=1), "image"].tolist()

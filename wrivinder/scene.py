@@ -130,18 +130,25 @@ def load_satellite(path) -> Satellite:
     return Satellite(np.ascontiguousarray(rgb), grid, path)
 
 
-def load_ground_truth(path, image_names) -> pd.DataFrame:
-    """image,lat,lon,alt rows; every image named must be one of the scene's photos."""
+def read_camera_table(path) -> pd.DataFrame:
+    """A CSV of image,lat,lon,alt rows (ground truth or predictions), columns checked, names as text."""
     path = Path(path)
     try:
         table = pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+    except (FileNotFoundError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
         raise InputError(path, f"not a readable CSV ({err})") from err
     missing = [c for c in GT_COLUMNS if c not in table.columns]
     if missing:
         raise InputError(path, f"missing column(s) {missing}; expected header {','.join(GT_COLUMNS)}")
     table = table[GT_COLUMNS].copy()
     table["image"] = table["image"].astype(str)
+    return table
+
+
+def load_ground_truth(path, image_names) -> pd.DataFrame:
+    """image,lat,lon,alt rows; every image named must be one of the scene's photos."""
+    path = Path(path)
+    table = read_camera_table(path)
     for col in ("lat", "lon", "alt"):
         values = pd.to_numeric(table[col], errors="coerce")
         bad = table.loc[values.isna() | ~np.isfinite(values), "image"].tolist()

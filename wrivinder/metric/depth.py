@@ -64,10 +64,7 @@ def depth_pairs(observations, xyz, images_dir, predict, downscale: float = 1.0):
         if len(obs.point_index) == 0:
             continue
         depth = predict(read_rgb(Path(images_dir) / obs.name, downscale))
-        h, w = depth.shape
-        cols = np.clip((obs.xy[:, 0] * w / obs.width).astype(np.int64), 0, w - 1)
-        rows = np.clip((obs.xy[:, 1] * h / obs.height).astype(np.int64), 0, h - 1)
-        out.append((obs.name, sfm_depths(obs, xyz), depth[rows, cols]))
+        out.append((obs.name, sfm_depths(obs, xyz), obs.values_in(depth)))
     return out
 
 

@@ -80,6 +80,13 @@ class Observations:
     point_index: np.ndarray  # (K,) rows of sparse_points()
     xy: np.ndarray  # (K, 2) COLMAP pixel coordinates (pixel centres at +0.5) in the photo as taken
 
+    def values_in(self, raster: np.ndarray) -> np.ndarray:
+        """The value of a per-pixel map of this photo (any resolution) under each observation."""
+        h, w = raster.shape[:2]
+        cols = np.clip((self.xy[:, 0] * w / self.width).astype(np.int64), 0, w - 1)
+        rows = np.clip((self.xy[:, 1] * h / self.height).astype(np.int64), 0, h - 1)
+        return raster[rows, cols]
+
 
 def image_observations(rec: pycolmap.Reconstruction) -> list[Observations]:
     """The tracks of the model by photo (registered photos, by image id), indexed like sparse_points()."""

@@ -98,11 +98,8 @@ def label_points(observations, images_dir, segment, n_points: int, downscale: fl
         if len(obs.point_index) == 0:
             continue
         classes = segment(read_rgb(Path(images_dir) / obs.name, downscale))
-        h, w = classes.shape
-        cols = np.clip((obs.xy[:, 0] * w / obs.width).astype(np.int64), 0, w - 1)
-        rows = np.clip((obs.xy[:, 1] * h / obs.height).astype(np.int64), 0, h - 1)
         point_rows.append(obs.point_index)
-        point_labels.append(classes[rows, cols])
+        point_labels.append(obs.values_in(classes))
     if not point_rows:
         return np.full(n_points, -1, np.int64), np.zeros(n_points), 0
     labels, share = majority_vote(np.concatenate(point_rows), np.concatenate(point_labels), n_points)
