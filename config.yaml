@@ -3,7 +3,7 @@
 
 scenes_dir: data/scenes        # a scene not in the registry is looked for at <scenes_dir>/<name>
 synthetic_dir: data/synthetic  # where the synthetic_scene rule writes registry scenes with `synthetic:`
-default_scene: synth_density_01  # what `make demo` runs
+default_scene: synth_area_01  # what `make demo` runs: 200 photos walking round a block
 seed: 0
 
 synthetic_defaults:

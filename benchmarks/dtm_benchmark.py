@@ -46,6 +46,10 @@ VARIANTS = {  # name -> overrides of config's dtm section
     "ncc_manhattan": {"backend": "ncc", "rotation_prior": "manhattan"},
     "ncc_gradient_manhattan": {"backend": "ncc_gradient", "rotation_prior": "manhattan"},
     "dtm_manhattan": {"backend": "dtm", "rotation_prior": "manhattan"},
+    # at 0.6 m per pixel: the learned matcher's training cost grows with the render's area
+    "ncc_0.6m": {"backend": "ncc", "work_gsd_m": 0.6},
+    "dtm_0.6m": {"backend": "dtm", "work_gsd_m": 0.6},
+    "dtm_0.6m_no_degradation": {"backend": "dtm", "work_gsd_m": 0.6, "train": {"degrade": False}},
     # a user who knows roughly where: a 25 m circle whose centre is 10 m from the truth
     "ncc_prior_25m": {"backend": "ncc", "prior_radius_m": 25.0},
     "dtm_prior_25m": {"backend": "dtm", "prior_radius_m": 25.0},
