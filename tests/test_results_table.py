@@ -127,7 +127,6 @@ def test_metrics_dag_follows_what_the_scene_has(tmp_path, config):
     assert overlay.returncode != 0 and "no satellite.tif" in overlay.stdout + overlay.stderr
 
 
-@pytest.mark.skipif(not (REPO / "rules" / "geolocate.smk").is_file(), reason="the geolocate rule is not built yet")
 def test_satellite_scene_metrics_needs_geolocation(tmp_path, config):
     _site(tmp_path, "with_sat", satellite=True)
     scenes = {"with_sat": {"dataset_type": "Image Density", "source": "mine", "satellite_source": "ESRI"}}
