@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from wrivinder.dtm.boxes import box_corners, rotated_iou, window_ious
+from wrivinder.dtm.boxes import rotated_iou, window_ious
 
 
 def test_iou_of_offset_and_turned_boxes():
@@ -18,8 +18,13 @@ def test_iou_of_offset_and_turned_boxes():
     assert rotated_iou((0, 0), (10, 4), 30, (1, 2), (10, 4), 30) == pytest.approx(inter / (80 - inter), rel=1e-5)
 
 
-def test_corners_turn_clockwise_on_screen():
-    np.testing.assert_allclose(box_corners((0, 0), (2, 2), 90)[1], [1, 1], atol=1e-12)
+def test_angles_turn_clockwise_on_screen_like_placements():
+    """A 10 x 2 box turned +30 degrees (clockwise, y down) overlaps its copy moved along
+    (cos 30, sin 30) far more than along (cos 30, -sin 30)."""
+    t = np.radians(30)
+    along = rotated_iou((0, 0), (10, 2), 30, (3 * np.cos(t), 3 * np.sin(t)), (10, 2), 30)
+    across = rotated_iou((0, 0), (10, 2), 30, (3 * np.cos(t), -3 * np.sin(t)), (10, 2), 30)
+    assert along == pytest.approx(7 / 13, rel=1e-4) and across < 0.2
 
 
 def test_window_ious_and_scaled_footprint():

@@ -4,15 +4,6 @@ import cv2
 import numpy as np
 
 
-def box_corners(centre, size, angle_deg) -> np.ndarray:
-    """(4, 2) corners of a w x h box turned by ``angle_deg`` (image axes, y down: clockwise on screen)."""
-    w, h = size
-    t = np.radians(angle_deg)
-    R = np.array([[np.cos(t), -np.sin(t)], [np.sin(t), np.cos(t)]])
-    local = np.array([[-w, -h], [w, -h], [w, h], [-w, h]], float) / 2
-    return local @ R.T + np.asarray(centre, float)
-
-
 def rotated_iou(centre_a, size_a, angle_a, centre_b, size_b, angle_b) -> float:
     """Intersection over union of two rotated boxes (exact polygon intersection)."""
     area_a, area_b = size_a[0] * size_a[1], size_b[0] * size_b[1]
