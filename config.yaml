@@ -21,7 +21,7 @@ sfm:
   camera_model: SIMPLE_RADIAL
   max_image_size: 1024
   max_num_features: 8192
-  exhaustive_max_images: 120   # above this, VLAD retrieval (+ sequential) pairs
+  exhaustive_max_images: 160   # above this, VLAD retrieval (+ sequential) pairs
   retrieval_k: 20
   vlad_words: 64
   sequential_overlap: 8
