@@ -22,7 +22,9 @@ def test_tiny_scene_end_to_end(tmp_path):
     fast = tmp_path / "fast.yaml"
     fast.write_text("splat: {iterations: 400, downscale: 4.0}\n")
     command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
-               "--cores", "2", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
+               # one SfM thread: pycolmap's multi-threaded mapping is not reproducible, and the
+               # tiny scene's placement then flips between near-equal peaks from run to run
+               "--cores", "2", "--set-threads", "sfm=1", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
                "results/synth_tiny/metrics.json", "results/synth_tiny/overlay.png"]
     done = subprocess.run(command, capture_output=True, text=True, timeout=900,
                           env={**os.environ, "PYTHONPATH": str(REPO)})
