@@ -27,7 +27,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 from sfm_benchmark import machine, scene_dir  # noqa: E402
 
 from wrivinder.config import dtm_settings, dtm_settings_from  # noqa: E402
-from wrivinder.dtm.stage import locate, read_zenith_rgba, sat_per_zenith_px  # noqa: E402
+from wrivinder.dtm.stage import locate, sat_per_zenith_px  # noqa: E402
 from wrivinder.io import read_json  # noqa: E402
 from wrivinder.placement import placement_error  # noqa: E402
 from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402
@@ -35,6 +35,7 @@ from wrivinder.splat.views import load_reconstruction  # noqa: E402
 from wrivinder.truth import true_placement  # noqa: E402
 from wrivinder.world2model import camera_centres  # noqa: E402
 from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
+from wrivinder.zenith.png import read_rgba_png  # noqa: E402
 
 CENTRE_OK_M, ROTATION_OK_DEG = 3.0, 5.0
 VARIANTS = {  # name -> overrides of config's dtm section
@@ -88,7 +89,7 @@ def score_scene(config: dict, scene: str, variants) -> list[dict]:
     sat = load_satellite(root / "satellite.tif")
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)), sat.grid,
                            config["world2model"]["ransac_max_error_m"])
-    rgba = read_zenith_rgba(results / "zenith.png")
+    rgba = read_rgba_png(results / "zenith.png")
     sat_per_zen = sat_per_zenith_px(read_json(results / "footprint.json"), (rgba.shape[1], rgba.shape[0]),
                                     results / "footprint.json")
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))

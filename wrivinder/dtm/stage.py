@@ -12,6 +12,7 @@ from tqdm import tqdm
 from ..errors import InputError, StageError
 from ..io import atomic_path, read_json, write_json
 from ..scene import load_satellite
+from ..zenith.png import read_rgba_png
 from .images import resample_tile
 from .ncc import MODES, ncc_score_maps
 from .orientation import manhattan_rotations
@@ -21,13 +22,6 @@ from .settings import DtmSettings
 from .window import apply_prior, pooled_heatmap
 
 log = logging.getLogger(__name__)
-
-
-def read_zenith_rgba(path) -> np.ndarray:
-    rgba = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if rgba is None or rgba.ndim != 3 or rgba.shape[2] != 4:
-        raise InputError(path, "zenith render is not a readable RGBA PNG")
-    return cv2.cvtColor(rgba, cv2.COLOR_BGRA2RGBA)
 
 
 def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
@@ -72,7 +66,7 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
 
 def run_dtm(zenith_png, footprint_json, satellite, heatmap_npy, heatmap_png, dtm_json, settings: DtmSettings) -> dict:
     t0 = time.perf_counter()
-    rgba = read_zenith_rgba(zenith_png)
+    rgba = read_rgba_png(zenith_png)
     if (rgba[..., 3] > 127).sum() < 64:
         raise StageError(f"{zenith_png}: the zenith render covers almost no ground; nothing to match")
     sat = load_satellite(satellite)

@@ -9,7 +9,7 @@ import logging
 import time
 from pathlib import Path
 
-import cv2
+import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 
 from ..errors import InputError, StageError
@@ -20,6 +20,7 @@ from ..splat.ply import read_ply
 from ..splat.views import load_reconstruction, sparse_points
 from ..world2model import camera_centres
 from ..zenith.frame import ZenithFrame
+from ..zenith.png import read_rgba_png
 from .cameras import (cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv,
                       write_cameras_geojson)
 from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
@@ -42,19 +43,6 @@ def read_placement(dtm_json) -> Placement:
                                f"{err}") from err
 
 
-def read_zenith_rgba(path, frame: ZenithFrame) -> np.ndarray:
-    """(H, W, 4) uint8 RGBA of zenith.png; its size must be the zenith frame's."""
-    bgra = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if bgra is None:
-        raise InputError(path, "not a readable image")
-    if bgra.ndim != 3 or bgra.shape[2] != 4:
-        raise InputError(path, f"expected an RGBA render (alpha = coverage), got shape {bgra.shape}")
-    if bgra.shape[:2] != (frame.height, frame.width):
-        raise InputError(path, f"render is {bgra.shape[1]}x{bgra.shape[0]} px but zenith.json says "
-                               f"{frame.width}x{frame.height}")
-    return cv2.cvtColor(bgra, cv2.COLOR_BGRA2RGBA)
-
-
 def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
                   cameras_csv, cameras_geojson, report_json, settings: GeolocateSettings) -> dict:
     t0 = time.perf_counter()
@@ -65,7 +53,7 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
     if tuple(dtm.zenith_size) != (frame.width, frame.height):
         raise InputError(dtm_json, f"placement is for a {dtm.zenith_size[0]}x{dtm.zenith_size[1]} render but "
                                    f"zenith.json's is {frame.width}x{frame.height}; rerun the dtm stage")
-    rgba = read_zenith_rgba(zenith_png, frame)
+    rgba = read_rgba_png(zenith_png, (frame.width, frame.height))
     sat = load_satellite(satellite)
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*dtm.centre_px)))
 

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import torch
 
-from ..io import atomic_path, write_json
+from ..io import write_json
 from ..metric.scale import scale_from_camera_heights
 from ..scene import load_satellite
 from ..splat.ply import read_ply
@@ -18,17 +18,12 @@ from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
 from ..splat.views import camera_poses, load_reconstruction, sparse_points
 from .frame import make_frame
+from .png import write_rgba_png
 from .segment import segment_ground
 from .settings import ZenithSettings
 from .vertical import find_vertical
 
 log = logging.getLogger(__name__)
-
-
-def _write_png(path, rgba):
-    with atomic_path(path) as tmp:  # the temporary keeps the .png suffix cv2 needs
-        if not cv2.imwrite(str(tmp), cv2.cvtColor(rgba, cv2.COLOR_RGBA2BGRA)):
-            raise OSError(f"could not write {path}")
 
 
 def render_points(frame, points, colours) -> np.ndarray:
@@ -90,8 +85,8 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
                                          torch.tensor(cloud.logit_opacities[keep]), colours, camera)
     rgba = np.dstack([np.clip(out_rgb.numpy() / np.maximum(alpha.numpy(), 1e-6)[..., None], 0, 1) * 255,
                       alpha.numpy() * 255]).astype(np.uint8)
-    _write_png(png_out, rgba)
-    _write_png(points_png_out, render_points(frame, xyz, (rgb * 255).astype(np.uint8)))
+    write_rgba_png(png_out, rgba)
+    write_rgba_png(points_png_out, render_points(frame, xyz, (rgb * 255).astype(np.uint8)))
     report = {"vertical": {"up_model": vertical.up, "method": vertical.method, "conditioning": vertical.conditioning,
                            "candidates": vertical.candidates,
                            "why": "the candidate whose smallest/middle eigenvalue ratio is lower is better defined"},
