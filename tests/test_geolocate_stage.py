@@ -5,10 +5,10 @@ splats on the ground, and a DTM placement a few pixels and degrees off."""
 import cv2
 import numpy as np
 import pandas as pd
-import pycolmap
 import pytest
 import rasterio
 from rasterio.transform import from_origin
+from helpers import reconstruction_with_centres
 from scipy.spatial.transform import Rotation
 
 from wrivinder.errors import InputError
@@ -37,27 +37,6 @@ def _texture(seed=1) -> np.ndarray:
     noise = cv2.GaussianBlur(rng.normal(0, 1, (SIZE, SIZE)).astype(np.float32), (0, 0), 3)
     img *= (1 + 0.15 * noise / noise.std())[..., None]
     return (np.clip(img, 0, 1) * 255).astype(np.uint8)
-
-
-def _rec(centres: dict, points: np.ndarray) -> pycolmap.Reconstruction:
-    rec = pycolmap.Reconstruction()
-    cam = pycolmap.Camera.create_from_model_name(1, "SIMPLE_PINHOLE", 100.0, 64, 48)
-    rec.add_camera(cam)
-    rig = pycolmap.Rig(rig_id=1)
-    rig.add_ref_sensor(cam.sensor_id)
-    rec.add_rig(rig)
-    for i, (name, c) in enumerate(centres.items(), start=1):
-        frame = pycolmap.Frame()
-        frame.frame_id, frame.rig_id = i, 1
-        frame.rig_from_world = pycolmap.Rigid3d(pycolmap.Rotation3d(), -np.asarray(c, float))  # centre = c
-        image = pycolmap.Image(name=name, camera_id=1, image_id=i, frame_id=i)
-        frame.add_data_id(image.data_id)
-        rec.add_frame(frame)
-        rec.add_image(image)
-        rec.register_frame(i)
-    for p in points:
-        rec.add_point3D(np.asarray(p, float), pycolmap.Track(), np.array([128, 128, 128], np.uint8))
-    return rec
 
 
 @pytest.fixture(scope="module")
@@ -111,7 +90,7 @@ def scene(tmp_path_factory):
     ground_px = rng.uniform(15, 105, (300, 2))
     ground = zen.pixel_to_model(np.column_stack([ground_px, rng.normal(0, 0.01, 300) / s]))
     walls = zen.pixel_to_model(np.column_stack([rng.uniform(15, 105, (40, 2)), np.full(40, 3.0 / s)]))
-    rec = _rec(centres, np.vstack([ground, walls]))
+    rec = reconstruction_with_centres(centres, np.vstack([ground, walls]))
     (d / "sparse").mkdir()
     rec.write(str(d / "sparse"))
     splats = zen.pixel_to_model(np.column_stack([rng.uniform(5, 115, (3000, 2)), rng.normal(0, 0.02, 3000) / s]))

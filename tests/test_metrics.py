@@ -4,8 +4,8 @@ scenes without ground truth or without a satellite tile."""
 import cv2
 import numpy as np
 import pandas as pd
-import pycolmap
 import pytest
+from helpers import reconstruction_with_centres
 
 from wrivinder.geodesy import LocalFrame
 from wrivinder.io import read_json, write_json
@@ -107,21 +107,7 @@ def _results(tmp_path, names, centres, given):
     (bench / "sfm.tsv").write_text("s\th:m:s\n60\t0:01:00\n")
     (bench / "geolocate.tsv").write_text("s\th:m:s\n30\t0:00:30\n")
     write_json(res / "sfm.json", {"images_given": given, "images_registered": len(names)})
-    rec = pycolmap.Reconstruction()
-    cam = pycolmap.Camera.create_from_model_name(1, "SIMPLE_PINHOLE", 100.0, 64, 48)
-    rec.add_camera(cam)
-    rig = pycolmap.Rig(rig_id=1)
-    rig.add_ref_sensor(cam.sensor_id)
-    rec.add_rig(rig)
-    for i, (name, c) in enumerate(zip(names, centres), start=1):
-        frame = pycolmap.Frame()
-        frame.frame_id, frame.rig_id = i, 1
-        frame.rig_from_world = pycolmap.Rigid3d(pycolmap.Rotation3d(), -np.asarray(c, float))  # centre = c
-        image = pycolmap.Image(name=name, camera_id=1, image_id=i, frame_id=i)
-        frame.add_data_id(image.data_id)
-        rec.add_frame(frame)
-        rec.add_image(image)
-        rec.register_frame(i)
+    rec = reconstruction_with_centres(dict(zip(names, centres)))
     (res / "sparse").mkdir()
     rec.write(str(res / "sparse"))
     return res

@@ -10,6 +10,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from helpers import planned_jobs
 
 from wrivinder.io import write_json
 from wrivinder.results_table import build_table, registry_entry_for_params, write_tables
@@ -104,17 +105,6 @@ def test_table_rule_on_two_scenes_from_their_metrics(tmp_path, config):
     assert (tmp_path / "report.html").stat().st_size > 10_000
 
 
-def _planned_jobs(out: str) -> dict:
-    lines = out.splitlines()
-    start = next(i for i, line in enumerate(lines) if line.split() == ["job", "count"]) + 2
-    jobs = {}
-    for line in lines[start:]:
-        name, count = line.split()
-        if name == "total":
-            return jobs
-        jobs[name] = int(count)
-    return jobs
-
 
 def test_metrics_dag_follows_what_the_scene_has(tmp_path, config):
     _site(tmp_path, "no_sat")
@@ -122,7 +112,7 @@ def test_metrics_dag_follows_what_the_scene_has(tmp_path, config):
     configfile = _workdir(tmp_path, config, scenes)
     plan = _run(["-n", "--cores", "1", "--", "results/table.md"], tmp_path, configfile)
     assert plan.returncode == 0, plan.stderr[-3000:]
-    assert _planned_jobs(plan.stdout) == {"scene_check": 1, "sfm": 1, "metrics": 1, "results_table": 1}
+    assert planned_jobs(plan.stdout) == {"scene_check": 1, "sfm": 1, "metrics": 1, "results_table": 1}
     overlay = _run(["-n", "--cores", "1", "--", "results/no_sat/overlay.png"], tmp_path, configfile)
     assert overlay.returncode != 0 and "no satellite.tif" in overlay.stdout + overlay.stderr
 
@@ -133,7 +123,7 @@ def test_satellite_scene_metrics_needs_geolocation(tmp_path, config):
     configfile = _workdir(tmp_path, config, scenes)
     plan = _run(["-n", "--cores", "1", "--", "all_scenes"], tmp_path, configfile)
     assert plan.returncode == 0, plan.stderr[-3000:]
-    jobs = _planned_jobs(plan.stdout)
+    jobs = planned_jobs(plan.stdout)
     assert jobs.get("geolocate") == 1 and jobs.get("metrics") == 1 and jobs.get("overlay") == 1
 
 

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import planned_jobs
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
@@ -57,17 +58,4 @@ def test_changing_a_splat_parameter_reruns_only_the_splat_stage(tmp_path):
     plan = _run(["-n", "--cores", "1", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
                  "results/synth_tiny/splat.json"], tmp_path)
     assert plan.returncode == 0, plan.stderr[-2000:]
-    assert _planned_jobs(plan.stdout) == {"splat": 1}, plan.stdout[-2000:]
-
-
-def _planned_jobs(dry_run_output: str) -> dict:
-    """The 'Job stats' table of a dry run: rule -> count."""
-    lines = dry_run_output.splitlines()
-    start = next(i for i, line in enumerate(lines) if line.split() == ["job", "count"]) + 2
-    jobs = {}
-    for line in lines[start:]:
-        name, count = line.split()
-        if name == "total":
-            return jobs
-        jobs[name] = int(count)
-    return jobs
+    assert planned_jobs(plan.stdout) == {"splat": 1}, plan.stdout[-2000:]
