@@ -71,7 +71,7 @@ dtm:
   backend: ncc                 # ncc (chroma NCC) | ncc_intensity | ncc_gradient | ncc_all | dtm (learned)
   work_gsd_m: 0.3              # both images resampled to this many metres per pixel
   rotations: 36                # angles over the full turn (10 degree steps)
-  scales: [0.9, 1.0, 1.1]      # x the metric stage's footprint (its scale is approximate)
+  scales: [0.8, 0.9, 1.0, 1.1, 1.2]  # x the metric stage's footprint (its scale is approximate: ~14 % off on synth_area_02)
   heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy
   peaks: 5                     # next-best distinct placements reported beside the best
   prior: null                  # {lat: .., lon: .., radius_m: ..} searches only there

@@ -45,6 +45,8 @@ VARIANTS = {  # name -> overrides of config's dtm section
     "ncc_all": {"backend": "ncc_all"},
     "ncc_no_rotation_search": {"backend": "ncc", "rotations": 1},
     "ncc_manhattan": {"backend": "ncc", "rotation_prior": "manhattan"},
+    # the metric scale off by more than the default +-10 %
+    "ncc_scales_20pct": {"backend": "ncc", "scales": [0.8, 0.9, 1.0, 1.1, 1.2]},
     "ncc_gradient_manhattan": {"backend": "ncc_gradient", "rotation_prior": "manhattan"},
     "dtm_manhattan": {"backend": "dtm", "rotation_prior": "manhattan"},
     # at 0.6 m per pixel: the learned matcher's training cost grows with the render's area

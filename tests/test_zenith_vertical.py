@@ -5,13 +5,16 @@ from scipy.spatial.transform import Rotation
 from wrivinder.zenith.vertical import camera_up_prior, find_vertical, joint_plane_vertical, pca_vertical
 
 
-def _world(seed=0, tilt_deg=25.0, outliers=300):
-    """Ground plane z=0 with 2000 points, walls and clutter, 40 upright cameras 1.7 m up,
-    all turned by a random rotation (the model frame)."""
+def _world(seed=0, tilt_deg=25.0, outliers=300, n_ground=2000, n_plinth=0):
+    """Ground plane z=0 with ``n_ground`` points, walls (with ``n_plinth`` points on a line
+    0.45 m up along them) and clutter, 40 upright cameras 1.7 m up, all turned by a random
+    rotation (the model frame)."""
     rng = np.random.default_rng(seed)
-    ground = np.c_[rng.uniform(-15, 15, (2000, 2)), rng.normal(0, 0.01, 2000)]
+    ground = np.c_[rng.uniform(-15, 15, (n_ground, 2)), rng.normal(0, 0.01, n_ground)]
     clutter = np.c_[rng.uniform(-15, 15, (outliers, 2)), rng.uniform(0.3, 8, outliers)]
     wall = np.c_[rng.uniform(-15, 15, 500), np.full(500, 12.0), rng.uniform(0, 6, 500)]
+    plinth = np.c_[rng.uniform(-15, 15, n_plinth), np.where(rng.random(n_plinth) < 0.5, 12.0, -12.0),
+                   rng.normal(0.45, 0.01, n_plinth)]
     a = np.linspace(0, np.pi, 40)
     centres = np.c_[9 * np.cos(a), 9 * np.sin(a) - 3, rng.uniform(1.4, 1.9, 40)]
     R_cw = []
@@ -25,8 +28,8 @@ def _world(seed=0, tilt_deg=25.0, outliers=300):
     turn = Rotation.from_euler("xyz", [tilt_deg, -40, 70], degrees=True).as_matrix()
     s = 0.37  # model units per metre
     to_model = lambda p: s * p @ turn.T  # noqa: E731
-    return (to_model(np.vstack([ground, clutter, wall])), to_model(centres), np.array(R_cw) @ turn.T,
-            turn @ [0, 0, 1.0], 2000, s)
+    return (to_model(np.vstack([ground, clutter, wall, plinth])), to_model(centres), np.array(R_cw) @ turn.T,
+            turn @ [0, 0, 1.0], n_ground, s)
 
 
 def _angle(a, b):
@@ -60,3 +63,14 @@ def test_no_ground_below_the_cameras_is_an_error():
     points, centres, R, up, _, _ = _world()
     with pytest.raises(ValueError, match="below the cameras"):
         find_vertical(points[:5], centres, R, np.random.default_rng(0))
+
+
+
+def test_a_plinth_line_with_more_points_than_the_ground_is_not_taken_for_it():
+    """Facades with a dark plinth 0.45 m up give a horizontal line of SfM points along every
+    wall; seen at grazing angles the ground can hold fewer. The ground is the lower level."""
+    points, centres, R, up, n_ground, scale = _world(n_ground=700, n_plinth=1500)
+    v = find_vertical(points, centres, R, np.random.default_rng(1))
+    np.testing.assert_allclose(np.median(v.camera_heights) / scale, 1.65, atol=0.05)
+    assert v.ground_mask[:n_ground].mean() > 0.95 and v.ground_mask[-1500:].mean() < 0.05
+    assert _angle(v.up, up) < 0.5

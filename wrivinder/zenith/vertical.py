@@ -6,7 +6,9 @@ same height, and (3) the camera centres lie on a second plane parallel to it. Th
 paper's PCA rule (smallest-variance axis of ground points and camera centres, sign from
 the cameras) and a joint fit of the two parallel planes are both computed; the one with
 the clearer smallest eigenvalue (better conditioned) is used, and both are reported.
-A learned segmentation (zenith/segment.py) can restrict the ground candidates."""
+The ground is the lowest distinct level below the cameras, not merely the fullest: a line
+of features along the facades can hold more points. A learned segmentation
+(zenith/segment.py) can restrict the ground candidates."""
 
 from dataclasses import dataclass
 
@@ -73,6 +75,27 @@ def _ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_
     return best
 
 
+def _lowest_supported_level(points, up, offset, band, depth, min_share=0.25, max_valley=0.6):
+    """The ground offset: the lowest distinct level below the best plane, down to ``depth``
+    below it, that holds ``min_share`` of that plane's points (within +-``band``) and is
+    parted from it by a valley of at most ``max_valley`` of its own support.
+
+    A horizontal line of features (a dark plinth along every facade, window sills) can
+    hold more SfM points than the ground, which the photos see at grazing angles; but
+    nothing the cameras see stands below the ground. The valley keeps the lower shoulder
+    of one noisy ground plane from counting as a second level."""
+    h = np.sort(points @ up - offset)
+    levels = np.arange(-depth, band / 2, band / 2)
+    support = np.searchsorted(h, levels + band) - np.searchsorted(h, levels - band)
+    best = support[-1]
+    for i in range(1, len(levels) - 1):
+        is_peak = support[i] >= support[i - 1] and support[i] >= support[i + 1]
+        parted = support[i + 1:].min() <= max_valley * support[i]
+        if is_peak and parted and support[i] >= min_share * best:
+            return offset + float(np.median(h[np.abs(h - levels[i]) < band]))
+    return offset
+
+
 def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refine=3, semantic=None) -> Vertical:
     """Ground plane and vertical from SfM points and camera poses (model units throughout).
 
@@ -98,6 +121,7 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
     if plane is None:
         raise ValueError("no near-horizontal plane found below the cameras")
     up, offset = plane
+    offset = _lowest_supported_level(below, up, offset, inlier_frac * cam_height, cam_height)
     for _ in range(refine):
         cam_height = float(np.median(centres @ up - offset))
         mask = np.abs(points @ up - offset) < inlier_frac * cam_height
