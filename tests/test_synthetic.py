@@ -1,5 +1,6 @@
 """The synthetic generator: ground truth agrees with what was rendered, and it is deterministic."""
 
+import cv2
 import numpy as np
 import pandas as pd
 import pytest
@@ -68,3 +69,24 @@ def test_same_seed_same_scene(tmp_path):
     make_scene(settings, tmp_path / "b")
     for rel in ("images/IMG_0001.jpg", "images/IMG_0002.jpg", "satellite.tif", "cameras_gt.csv"):
         assert (tmp_path / "a" / rel).read_bytes() == (tmp_path / "b" / rel).read_bytes(), rel
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_entrance_plaza_differs_from_itself_mirrored_and_turned(seed):
+    """An entrance whose plaza looked the same mirrored about the door, or turned half a
+    turn, could not be placed by anything that sees only the plaza."""
+    from wrivinder.synthetic.paint import paint_ground
+
+    rng = np.random.default_rng(seed)
+    plan = plan_world(rng, 40.0, 0.0, "image_density")  # grid axes along the raster's
+    kinds = [p.kind for p in plan.patches]
+    assert "brick" in kinds and sum(k.startswith("flowers") or k == "lawn" for k in kinds[-6:]) >= 1
+    raster = paint_ground(plan, 0.1, rng)
+    plaza = next(p.polygon for p in plan.patches if p.kind == "plaza" and np.allclose(p.polygon[:, 0].min(), -11))
+    (x0, y0), (x1, y1) = np.round(raster.to_px(plaza).min(0)).astype(int) + 2, np.round(raster.to_px(plaza).max(0)).astype(int) - 2
+    chroma = cv2.cvtColor(raster.image[y0:y1, x0:x1, :3].astype(np.float32) / 255, cv2.COLOR_RGB2Lab)[..., 1:]
+    door_col = raster.to_px(plan.entrance_xy)[0] - x0
+    assert abs(door_col - chroma.shape[1] / 2) < 3  # the door is at the middle of the plaza's long side
+    mean_gap = lambda other: float(np.abs(chroma - other).mean())
+    # a* b* (stains and shading only darken): a plain plaza scores 0.5-1.3 both ways
+    assert mean_gap(chroma[:, ::-1]) > 3 and mean_gap(chroma[::-1, ::-1]) > 3

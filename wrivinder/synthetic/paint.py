@@ -14,6 +14,9 @@ MATERIALS = {
     "lawn": ((0.20, 0.36, 0.12), 0.8),
     "plaza": ((0.62, 0.52, 0.42), 0.45),
     "gravel": ((0.55, 0.50, 0.42), 0.8),
+    "brick": ((0.46, 0.21, 0.15), 0.45),
+    "flowers_red": ((0.58, 0.09, 0.14), 1.0),
+    "flowers_yellow": ((0.78, 0.62, 0.08), 1.0),
 }
 SHIFT = 4  # sub-pixel bits for cv2 drawing
 
@@ -75,6 +78,8 @@ def paint_ground(plan: WorldPlan, texel_m: float, rng: np.random.Generator) -> G
             _seams(raster, plan, patch.polygon, 1.5, (0.8, 0.8, 0.8))
         elif patch.kind == "plaza":
             _seams(raster, plan, patch.polygon, 0.6, (0.75, 0.72, 0.7), 0.03)
+        elif patch.kind == "brick":
+            _seams(raster, plan, patch.polygon, 0.25, (0.8, 0.8, 0.8), 0.02)
     for p0, p1, width, rgb in plan.lines:
         raster.line(p0, p1, width, rgb)
     stains = np.full((raster.size, raster.size), 255, np.uint8)  # oil stains, repairs, wear

@@ -138,6 +138,28 @@ def _block(plan, rng, bu, bv, kind):
         _trees_along(plan, rng, (u0 + 2, v1 - 2), (u1 - 2, v1 - 2), 10.0)
 
 
+def _entrance_features(plan, rng, u0, v0, u1, v1):
+    """What makes one entrance plaza unlike another, seen from the ground and from above:
+    flower beds, a lawn island and a band of brick paving, laid out at random (so the
+    plaza is not symmetric about its door) and kept off the walkway to the door."""
+    door_u, walkway = (u0 + u1) / 2, 1.8
+    band_v = rng.uniform(v0 + 2, v1 - 3)  # a brick band across the plaza, off centre
+    band_u0, band_u1 = (u0, door_u + rng.uniform(1, 6)) if rng.random() < 0.5 else (door_u - rng.uniform(1, 6), u1)
+    plan.patches.append(GroundPatch("brick", plan.rect(band_u0, band_v, band_u1, band_v + rng.uniform(1.0, 1.8))))
+    placed = []
+    for kind in rng.permutation(["flowers_red", "flowers_yellow", "lawn", "flowers_red", "lawn"])[:int(rng.integers(3, 6))]:
+        for _ in range(30):
+            w, d = rng.uniform(2.0, 5.0), rng.uniform(1.0, 2.5)
+            cu, cv = rng.uniform(u0 + w / 2 + 0.5, u1 - w / 2 - 0.5), rng.uniform(v0 + d / 2 + 0.5, v1 - d / 2 - 0.5)
+            clear_of_walkway = abs(cu - door_u) > w / 2 + walkway
+            clear_of_others = all(abs(cu - pu) > (w + pw) / 2 + 1 or abs(cv - pv) > (d + pd) / 2 + 1
+                                  for pu, pv, pw, pd in placed)
+            if clear_of_walkway and clear_of_others:
+                placed.append((cu, cv, w, d))
+                plan.patches.append(GroundPatch(kind, plan.rect(cu - w / 2, cv - d / 2, cu + w / 2, cv + d / 2)))
+                break
+
+
 def _central_block(plan, rng, kind):
     """The photographed block: a main building whose entrance faces -v, a plaza before it."""
     u0, v0, u1, v1 = -BLOCK_U / 2, -BLOCK_V / 2, BLOCK_U / 2, BLOCK_V / 2
@@ -147,6 +169,8 @@ def _central_block(plan, rng, kind):
     b = _building(plan, rng, -w / 2, bv0, w / 2, bv0 + d, door_on_front=True)
     b.height = float(rng.uniform(9, 14))
     plan.patches.append(GroundPatch("plaza", plan.rect(-11, v0, 11, bv0)))
+    if kind == "image_density":
+        _entrance_features(plan, rng, -11, v0, 11, bv0)
     plan.patches.append(GroundPatch("gravel", plan.rect(u0 + 2, v0 + 3, -14, v0 + 6)))
     plan.patches.append(GroundPatch("parking", plan.rect(15, v0 + 1, u1 - 1, bv0 - 1)))
     _cars_in_rows(plan, rng, 16, v0 + 1, u1 - 2, bv0 - 1, p_photo=0.6, p_sat=0.6)
