@@ -140,8 +140,8 @@ def _block(plan, rng, bu, bv, kind):
 
 def _entrance_features(plan, rng, u0, v0, u1, v1):
     """What makes one entrance plaza unlike another, seen from the ground and from above:
-    flower beds, a lawn island and a band of brick paving, laid out at random (so the
-    plaza is not symmetric about its door) and kept off the walkway to the door."""
+    a band of brick paving from one side past the door, then flower beds and lawn islands
+    off the walkway to the door, laid out at random so the plaza is not symmetric about it."""
     door_u, walkway = (u0 + u1) / 2, 1.8
     band_v = rng.uniform(v0 + 2, v1 - 3)  # a brick band across the plaza, off centre
     band_u0, band_u1 = (u0, door_u + rng.uniform(1, 6)) if rng.random() < 0.5 else (door_u - rng.uniform(1, 6), u1)
