@@ -19,6 +19,10 @@ cameras' mean geolocation error against cameras_gt.csv (wrivinder.metrics) are r
 both, with whether the refinement was accepted and its seconds. An unperturbed reference
 (start = truth) is run too. Appends one record per scene to
 benchmarks/results/fine_alignment.jsonl with the machine, and prints a summary table.
+
+`--from-dtm` starts instead from the scene's own placement search (results/<scene>/dtm.json,
+after `snakemake --cores 2 results/<scene>/dtm.json`): fine alignment on vs off as the
+pipeline runs it, one trial per scene.
 """
 
 import argparse
@@ -190,6 +194,27 @@ def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
             "reference_from_truth": reference, "results": rows, "machine": machine()}
 
 
+def score_from_dtm(config: dict, scene: str) -> dict:
+    """One trial from the scene's own dtm.json placement (what the pipeline does)."""
+    base = geolocate_settings(config)
+    on = geolocate_settings_from(base)
+    off = geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}})
+    with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
+        s = Scene(config, scene, Path(tmp))
+        start = Placement.from_dict(read_json(s.results / "dtm.json")["best"])
+        row = s.trial(start, on, off)
+        truth = s.truth.as_dict()
+    b, a = row["before"], row["after"]
+    print(f"| {scene} | {b['centre_error_m']:.2f} m / {b['rotation_error_deg']:.2f} deg / {b['scale_ratio'] - 1:+.1%} "
+          f"| {a['centre_error_m']:.2f} m / {a['rotation_error_deg']:.2f} deg / {a['scale_ratio'] - 1:+.1%} "
+          f"| {'yes' if row['accepted'] else 'no'} | {row['cameras_before']['mean_m']:.2f} / "
+          f"{row['cameras_before']['p67_m']:.2f} | {row['cameras_after']['mean_m']:.2f} / "
+          f"{row['cameras_after']['p67_m']:.2f} |", flush=True)
+    return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "start": "dtm.json",
+            "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --from-dtm",
+            "settings": dataclasses.asdict(on.fine), "truth": truth, "result": row, "machine": machine()}
+
+
 def print_table(records: list[dict]):
     print("\n| scene | trials | centre median / p90 before (m) | after (m) | rotation median / p90 before (deg) "
           "| after (deg) | median abs. scale error before / after | within 3 m & 5 deg before / after | accepted "
@@ -213,18 +238,23 @@ def main():
     parser.add_argument("scenes", nargs="+")
     parser.add_argument("--trials", type=int, default=24, help="start perturbations per scene (default 24)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the rotation / scale draws")
+    parser.add_argument("--from-dtm", action="store_true", help="start from results/<scene>/dtm.json (one trial)")
     args = parser.parse_args()
     logging.basicConfig(level=logging.WARNING)
     config = yaml.safe_load((REPO / "config.yaml").read_text())
     out = REPO / "benchmarks" / "results" / "fine_alignment.jsonl"
     out.parent.mkdir(parents=True, exist_ok=True)
+    if args.from_dtm:
+        print("| scene | DTM placement error (centre / rotation / scale) | after fine alignment | accepted "
+              "| camera mean / p67 (m), fine off | fine on |\n|---|---|---|---|---|---|")
     records = []
     for scene in args.scenes:
-        record = score_scene(config, scene, args.trials, args.seed)
+        record = score_from_dtm(config, scene) if args.from_dtm else score_scene(config, scene, args.trials, args.seed)
         with out.open("a") as f:
             f.write(json.dumps(record, default=float) + "\n")
         records.append(record)
-    print_table(records)
+    if not args.from_dtm:
+        print_table(records)
 
 
 if __name__ == "__main__":
