@@ -179,6 +179,24 @@ scenes:
     satellite_source: synthetic NAIP-like (UTM)
     synthetic: {kind: image_density, seed: 4, crs: UTM, gsd_m: 0.5, grid_rotation_deg: 5.0, n_images: 60,
                 lat: 30.2849, lon: -97.7341, alt: 160.0}
+  synth_density_05:
+    dataset_type: Image Density
+    source: synthetic
+    satellite_source: synthetic ESRI-like (EPSG:3857)
+    synthetic: {kind: image_density, seed: 5, crs: "EPSG:3857", gsd_m: 0.3, grid_rotation_deg: -12.0, n_images: 64,
+                lat: 51.5246, lon: -0.1340, alt: 30.0}
+  synth_density_06:
+    dataset_type: Image Density
+    source: synthetic
+    satellite_source: synthetic NAIP-like (UTM)
+    synthetic: {kind: image_density, seed: 6, crs: UTM, gsd_m: 0.6, grid_rotation_deg: 48.0, n_images: 70,
+                lat: 39.7392, lon: -104.9903, alt: 1600.0}
+  synth_density_07:
+    dataset_type: Image Density
+    source: synthetic
+    satellite_source: synthetic NAIP-like (UTM)
+    synthetic: {kind: image_density, seed: 8, crs: UTM, gsd_m: 0.4, grid_rotation_deg: -70.0, n_images: 60,
+                lat: -33.8688, lon: 151.2093, alt: 20.0}
   synth_area_01:
     dataset_type: Reconstructed Area
     source: synthetic
