@@ -103,7 +103,9 @@ geolocate:
     max_shift_m: 4.0           # a refinement moving the centre further is refused (DTM kept)
     max_rotation_deg: 8.0      # ... or turning it more
     max_scale_change: 0.12     # ... or rescaling it more
-    min_gain: 0.002            # ... or not raising the score by this much
+    min_gain: 0.002            # ... or not raising the objective by this much
+    scale_prior_sigma: 0.05    # objective = score - prior on the scale: the footprint's scale, trusted to 5 %
+    scale_prior_weight: 0.01   # (null sigma: the score alone; it drifts 5-10 % in scale on small renders)
     chroma_weight: 0.7         # score = 0.7 chroma NCC + 0.3 local NCC
 
 scenes:

@@ -27,7 +27,8 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 from sfm_benchmark import machine, scene_dir  # noqa: E402
 
 from wrivinder.config import dtm_settings, dtm_settings_from  # noqa: E402
-from wrivinder.dtm.stage import locate, sat_per_zenith_px  # noqa: E402
+from wrivinder.dtm.stage import locate  # noqa: E402
+from wrivinder.metric.footprint import sat_per_zenith_px  # noqa: E402
 from wrivinder.io import read_json  # noqa: E402
 from wrivinder.placement import placement_error  # noqa: E402
 from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402

@@ -153,6 +153,8 @@ properties:
           max_rotation_deg: {type: number, exclusiveMinimum: 0}
           max_scale_change: {type: number, exclusiveMinimum: 0, maximum: 1}
           min_gain: {type: number}
+          scale_prior_sigma: {type: ["null", number], exclusiveMinimum: 0}
+          scale_prior_weight: {type: number, minimum: 0}
           alpha_threshold: {type: number, minimum: 0, maximum: 1}
           work_max_px: {type: integer, minimum: 32}
           blur_sat_px: {type: number, minimum: 0}

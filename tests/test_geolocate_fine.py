@@ -100,6 +100,28 @@ def test_dense_recovers_the_placement_from_3px_3deg_off(pair, start):
     assert result.score_after["score"] > result.score_before["score"]
 
 
+def test_scale_prior_costs_nothing_at_the_footprint_scale_and_grows_quadratically(pair):
+    _, render = pair
+    side = ZenithSide.build(render, TRUTH, FineSettings(scale_prior_sigma=0.05, scale_prior_weight=0.01), 0.5)
+    assert side.scale_penalty(0.5) == 0.0
+    np.testing.assert_allclose(side.scale_penalty(0.5 * np.exp(0.05)), 0.005)
+    np.testing.assert_allclose(side.scale_penalty(0.5 * np.exp(-0.10)), 0.02)
+    assert ZenithSide.build(render, TRUTH, FineSettings(scale_prior_sigma=None), 0.5).scale_penalty(0.7) == 0.0
+    assert ZenithSide.build(render, TRUTH, FineSettings()).scale_penalty(0.7) == 0.0  # no footprint given
+
+
+def test_scale_prior_holds_the_footprint_scale_where_the_score_cannot_tell(pair):
+    """A render of one flat colour says nothing about scale: without the prior the refinement
+    may wander within its bounds; with it, the scale stays at the footprint's."""
+    tile, render = pair
+    flat = render.copy()
+    flat[..., :3] = tile[int(TRUTH.centre_px[1]), int(TRUTH.centre_px[0])]
+    start = _start(0.0, 0.0, 0.0, 1.06)
+    result = refine_placement(flat, tile, start, FineSettings(), GSD, footprint_scale=TRUTH.scale)
+    assert abs(result.placement.scale / TRUTH.scale - 1) < 0.02
+    assert result.score_after is None or "objective" in result.score_after
+
+
 def test_ecc_recovers_the_placement_without_shadows(pair):
     tile, _ = pair
     render = _render(tile, TRUTH, shadow=False)

@@ -9,8 +9,9 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
-from ..errors import InputError, StageError
+from ..errors import StageError
 from ..io import atomic_path, read_json, write_json
+from ..metric.footprint import sat_per_zenith_px
 from ..scene import load_satellite
 from ..zenith.png import read_rgba_png
 from .images import resample_tile
@@ -22,13 +23,6 @@ from .settings import DtmSettings
 from .window import apply_prior, pooled_heatmap
 
 log = logging.getLogger(__name__)
-
-
-def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
-    """Satellite pixels per zenith pixel from the metric stage's footprint."""
-    if "W_px" not in footprint:
-        raise InputError(path, "footprint has no satellite size (W_px, H_px): the metric stage ran without a tile")
-    return float(np.mean([footprint["W_px"] / zenith_size[0], footprint["H_px"] / zenith_size[1]]))
 
 
 def score_maps(backend, tile, rgba, base_scale, rotations, factors, settings: DtmSettings, progress):

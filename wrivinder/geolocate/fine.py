@@ -7,8 +7,10 @@ cross-modal score says how well the two agree over the covered pixels. A candida
 *correction* of the DTM placement, a similarity in zenith pixels about the render's
 centre: shift (tx, ty), turn, log-scale.
 
-The score (also the guard every backend answers to) is ``chroma_weight`` x chroma NCC +
-the rest x local NCC:
+The score is ``chroma_weight`` x chroma NCC + the rest x local NCC; what is maximised (and
+the guard every backend answers to) is the score less a Gaussian prior on the log-scale
+around the metric stage's footprint scale (``scale_prior_sigma``), which the score alone
+determines worst:
   * local NCC: windowed normalised cross-correlation of the R, G, B images, averaged over
     the covered pixels. Each window normalises its own gain and offset, so shading and
     colour response matter far less than in one global correlation; it is sharp (a
@@ -27,7 +29,7 @@ guided by the DTM placement, ratio test, RANSAC similarity: soft renders give fe
 matches, so it often refuses), ``learned`` (a cross-modal matcher from local weights: not
 part of this build, so it is skipped with the reason logged and the fallback runs) and
 ``none``. Whatever a backend proposes is kept only when it moves the placement within the
-configured bounds and raises the score by ``min_gain``; otherwise the DTM placement
+configured bounds and raises the objective by ``min_gain``; otherwise the DTM placement
 stands and the result says why.
 """
 
@@ -113,15 +115,27 @@ class ZenithSide:
     window: int  # local-NCC window in working pixels (odd)
     chroma: np.ndarray  # (h, w, 2) a*, b* (of the blurred render)
     chroma_weight: float  # weight of the chroma NCC in the score (local NCC: the rest)
+    prior_scale: float | None = None  # the metric stage's satellite px per zenith px
+    prior_sigma: float | None = None  # its trust, a fraction (None: no prior)
+    prior_weight: float = 0.0
+
+    def scale_penalty(self, scale: float) -> float:
+        """What a placement's scale costs under the footprint's Gaussian log-scale prior."""
+        if self.prior_scale is None or not self.prior_sigma:
+            return 0.0
+        z = np.log(scale / self.prior_scale) / self.prior_sigma
+        return float(0.5 * self.prior_weight * z * z)
 
     @property
     def shape(self) -> tuple[int, int]:
         return self.mask.shape
 
     @classmethod
-    def build(cls, zenith_rgba: np.ndarray, placement: Placement, settings: FineSettings) -> "ZenithSide":
+    def build(cls, zenith_rgba: np.ndarray, placement: Placement, settings: FineSettings,
+              footprint_scale: float | None = None) -> "ZenithSide":
         """``zenith_rgba``: (H, W, 4) uint8 RGBA render; the blur and window sizes are set in
-        satellite pixels, converted with the placement's scale."""
+        satellite pixels, converted with the placement's scale. ``footprint_scale``: the
+        metric stage's satellite px per zenith px, the centre of the scale prior."""
         h0, w0 = zenith_rgba.shape[:2]
         factor = max(1.0, max(h0, w0) / settings.work_max_px)
         size = (max(8, int(round(w0 / factor))), max(8, int(round(h0 / factor))))
@@ -144,7 +158,8 @@ class ZenithSide:
         fill = rgb[covered > 0].mean(0) if covered.any() else np.zeros(3, np.float32)
         rgb = np.where(covered[..., None] > 0, rgb, fill).astype(np.float32)
         rgb = _blur(rgb, sigma)
-        return cls(rgb, mask, float(factor), (w0, h0), float(sigma), window, chroma(rgb), settings.chroma_weight)
+        return cls(rgb, mask, float(factor), (w0, h0), float(sigma), window, chroma(rgb), settings.chroma_weight,
+                   footprint_scale, settings.scale_prior_sigma, settings.scale_prior_weight)
 
 
 def warp_satellite(sat_rgb: np.ndarray, placement: Placement, side: ZenithSide, pad: int = 0):
@@ -218,8 +233,12 @@ def score_images(side: ZenithSide, sat_rgb_work: np.ndarray, valid: np.ndarray) 
 
 
 def score_placement(side: ZenithSide, sat_rgb: np.ndarray, placement: Placement) -> dict:
+    """The image score, the scale prior's penalty and what is maximised: their difference."""
     warped, valid = warp_satellite(sat_rgb, placement, side)
-    return score_images(side, warped, valid)
+    out = score_images(side, warped, valid)
+    out["scale_penalty"] = side.scale_penalty(placement.scale)
+    out["objective"] = out["score"] - out["scale_penalty"]
+    return out
 
 
 # ----------------------------------------------------------------------------- backends
@@ -250,7 +269,7 @@ def _dense(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sa
                 if np.hypot(tx, ty) > shift + 1e-9:
                     continue
                 c = (tx, ty, turn, 0.0)
-                coarse.append((score_placement(side, sat_rgb, compose(base, c))["score"], c))
+                coarse.append((score_placement(side, sat_rgb, compose(base, c))["objective"], c))
     coarse.sort(key=lambda sc: -sc[0])
     starts = []
     for s, c in coarse:  # best distinct candidates (not neighbours of a better one)
@@ -267,7 +286,7 @@ def _dense(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sa
         if (np.hypot(c[0], c[1]) > shift or abs(c[2]) > settings.max_rotation_deg
                 or abs(np.expm1(c[3])) > settings.max_scale_change):
             return 1.0  # outside the bounds
-        return -score_placement(side, sat_rgb, compose(base, c))["score"]
+        return -score_placement(side, sat_rgb, compose(base, c))["objective"]
 
     best, evaluations = None, len(coarse)
     for _, c in starts:  # shift and turn first, at the DTM scale: scale is the weakest-determined
@@ -442,8 +461,9 @@ def _unshift(p: Placement, origin) -> Placement:
 
 
 def refine_placement(zenith_rgba: np.ndarray, sat_rgb: np.ndarray, dtm: Placement, settings: FineSettings,
-                     metres_per_sat_px: float) -> FineResult:
-    """Refine ``dtm`` (zenith -> satellite pixels); ``metres_per_sat_px`` converts the bounds."""
+                     metres_per_sat_px: float, footprint_scale: float | None = None) -> FineResult:
+    """Refine ``dtm`` (zenith -> satellite pixels); ``metres_per_sat_px`` converts the bounds;
+    ``footprint_scale`` (satellite px per zenith px from the metric stage) centres the scale prior."""
     t0 = time.perf_counter()
     if settings.backend not in FINE_BACKENDS:
         raise ValueError(f"fine.backend must be one of {FINE_BACKENDS}, got {settings.backend!r}")
@@ -461,7 +481,7 @@ def refine_placement(zenith_rgba: np.ndarray, sat_rgb: np.ndarray, dtm: Placemen
     if patch is None:
         return FineResult(dtm, dtm, backend, requested, False, "the DTM placement lies off the satellite tile",
                           {"score": None}, None, None, notes, time.perf_counter() - t0)
-    side = ZenithSide.build(zenith_rgba, dtm, settings)
+    side = ZenithSide.build(zenith_rgba, dtm, settings, footprint_scale)
     before = score_placement(side, patch, local_dtm)
     notes.update(patch_px=[int(patch.shape[1]), int(patch.shape[0])], patch_origin_px=list(origin),
                  work_px=[side.shape[1], side.shape[0]], window_work_px=side.window)
@@ -489,9 +509,9 @@ def refine_placement(zenith_rgba: np.ndarray, sat_rgb: np.ndarray, dtm: Placemen
         problems.append(f"turns it {change['rotation_deg']:.2f} deg > max_rotation_deg {settings.max_rotation_deg}")
     if abs(change["scale_change"]) > settings.max_scale_change:
         problems.append(f"rescales it {change['scale_change']:+.3f} > max_scale_change {settings.max_scale_change}")
-    if after["score"] < before["score"] + settings.min_gain:
-        problems.append(f"score {after['score']:.4f} does not beat the DTM placement's {before['score']:.4f} "
-                        f"by min_gain {settings.min_gain}")
+    if after["objective"] < before["objective"] + settings.min_gain:
+        problems.append(f"objective {after['objective']:.4f} does not beat the DTM placement's "
+                        f"{before['objective']:.4f} by min_gain {settings.min_gain}")
     accepted = not problems
     reason = ("refined placement accepted" if accepted
               else "refinement refused, DTM placement kept: " + "; ".join(problems))

@@ -16,7 +16,12 @@ class FineSettings:
     max_shift_m: float = 4.0  # a refinement that moves the centre further is refused
     max_rotation_deg: float = 8.0  # ... or turns it more
     max_scale_change: float = 0.12  # ... or rescales it more (fraction)
-    min_gain: float = 0.002  # the score must rise by this to replace the DTM placement
+    min_gain: float = 0.002  # the objective must rise by this to replace the DTM placement
+    # The metric stage's scale as a Gaussian prior on log-scale (objective = score - penalty):
+    # on an entrance-sized render the score drifts 5-10 % in scale, while the camera-height
+    # scale was within 2.2 % on every synthetic scene. None: the score alone.
+    scale_prior_sigma: float | None = 0.05  # trust in the footprint's scale (fraction)
+    scale_prior_weight: float = 0.01  # score given up for a one-sigma scale change is half this
     alpha_threshold: float = 0.5  # a zenith pixel is covered above this alpha
     work_max_px: int = 320  # the render is shrunk to this size for alignment
     blur_sat_px: float = 0.75  # Gaussian blur of both images, in satellite pixels

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import InputError, StageError
 from ..io import read_json, write_json
+from ..metric.footprint import sat_per_zenith_px
 from ..placement import Placement
 from ..scene import load_satellite
 from ..splat.ply import read_ply
@@ -57,7 +58,9 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
     sat = load_satellite(satellite)
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*dtm.centre_px)))
 
-    fine = refine_placement(rgba, sat.rgb, dtm, settings.fine, gsd)
+    footprint = read_json(footprint_json) if footprint_json and Path(footprint_json).is_file() else {}
+    footprint_scale = sat_per_zenith_px(footprint, rgba.shape[1::-1], footprint_json) if "W_px" in footprint else None
+    fine = refine_placement(rgba, sat.rgb, dtm, settings.fine, gsd, footprint_scale)
     placement = fine.placement
 
     alpha = rgba[..., 3].astype(np.float32) / 255
@@ -82,7 +85,6 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
     centres = camera_centres(rec)
     table = cameras_to_wgs84(centres, fit)
 
-    footprint = read_json(footprint_json) if footprint_json and Path(footprint_json).is_file() else {}
     footprint_mpu = footprint.get("scale", {}).get("metres_per_unit")
     residuals = {"all": residual_stats(fit.residuals_m), "inliers": residual_stats(fit.residuals_m[fit.inliers])}
     for kind in ("ground", "sfm"):

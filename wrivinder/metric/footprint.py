@@ -8,6 +8,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from ..errors import InputError
 from ..io import read_json, write_json
 from ..scene import load_satellite
 from ..zenith.frame import ZenithFrame
@@ -18,6 +19,13 @@ log = logging.getLogger(__name__)
 
 
 BACKENDS = ("camera_height", "known", "mono_depth")
+
+
+def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
+    """Satellite pixels per zenith pixel from the metric stage's footprint."""
+    if "W_px" not in footprint:
+        raise InputError(path, "footprint has no satellite size (W_px, H_px): the metric stage ran without a tile")
+    return float(np.mean([footprint["W_px"] / zenith_size[0], footprint["H_px"] / zenith_size[1]]))
 
 
 def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None):
