@@ -11,16 +11,16 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-# What the tiny scene reaches today (tile 60 m, 12 photos): the placement search mistakes
-# the plaza for itself turned 180 degrees (benchmarks/README.md), so the bound is loose;
-# a broken chain (mirrored, unscaled, off the tile) lands 20-60 m away.
-MEAN_ERROR_BOUND_M = 12.0
+# What the tiny scene reaches (tile 60 m, 12 photos, 1000 splat steps): 0.76 m mean; its
+# runner-up placement is the render turned 180 degrees, 9 m away; a broken chain (mirrored,
+# unscaled, off the tile) lands 20-60 m away. 400 splat steps render it too poorly to place.
+MEAN_ERROR_BOUND_M = 3.0
 
 
 @pytest.mark.workflow
 def test_tiny_scene_end_to_end(tmp_path):
     fast = tmp_path / "fast.yaml"
-    fast.write_text("splat: {iterations: 400, downscale: 4.0}\n")
+    fast.write_text("splat: {iterations: 1000, downscale: 4.0}\n")
     command = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(tmp_path),
                # one SfM thread: pycolmap's multi-threaded mapping is not reproducible, and the
                # tiny scene's placement then flips between near-equal peaks from run to run
