@@ -162,10 +162,15 @@ def summarise(trials: list[dict]) -> dict:
     return out
 
 
-def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
+def fine_on_and_off(config: dict):
+    """config.yaml's geolocate settings, and the same with fine alignment off."""
     base = geolocate_settings(config)
-    on = geolocate_settings_from(base)
-    off = geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}})
+    return (geolocate_settings_from(base),
+            geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}}))
+
+
+def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
+    on, off = fine_on_and_off(config)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(config, scene, Path(tmp))
         reference = s.trial(s.truth, on, off)
@@ -196,9 +201,7 @@ def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
 
 def score_from_dtm(config: dict, scene: str) -> dict:
     """One trial from the scene's own dtm.json placement (what the pipeline does)."""
-    base = geolocate_settings(config)
-    on = geolocate_settings_from(base)
-    off = geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}})
+    on, off = fine_on_and_off(config)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(config, scene, Path(tmp))
         start = Placement.from_dict(read_json(s.results / "dtm.json")["best"])
