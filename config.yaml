@@ -97,8 +97,9 @@ geolocate:
   ground_altitude_m: 0.0       # the satellite has no heights: alt = height above ground + this
   fine:
     backend: dense             # dense (score search) | ecc | features (SIFT) | learned | none
-    fallback: dense            # runs when backend: learned has no usable weights
-    learned_weights: null      # local weights of a learned matcher (none built in: skipped, logged)
+    fallback: dense            # runs when backend: learned is given no weights
+    learned_weights: null      # local transformers keypoint matcher (e.g. MatchAnything-ELoFTR, LightGlue) folder
+    learned_min_score: 0.2     # learned backend: weaker matches are dropped
     margin_m: 8.0              # satellite patch = placed render outline grown by this
     max_shift_m: 4.0           # a refinement moving the centre further is refused (DTM kept)
     max_rotation_deg: 8.0      # ... or turning it more

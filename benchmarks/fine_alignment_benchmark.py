@@ -23,6 +23,10 @@ benchmarks/results/fine_alignment.jsonl with the machine, and prints a summary t
 `--from-dtm` starts instead from the scene's own placement search (results/<scene>/dtm.json,
 after `snakemake --cores 2 results/<scene>/dtm.json`): fine alignment on vs off as the
 pipeline runs it, one trial per scene.
+
+`--fine-backend B` measures another backend than config.yaml's (dense, ecc, features,
+learned); `--fine-weights DIR` gives the learned one its local checkpoint (e.g.
+MatchAnything-ELoFTR saved by transformers' save_pretrained).
 """
 
 import argparse
@@ -162,15 +166,17 @@ def summarise(trials: list[dict]) -> dict:
     return out
 
 
-def fine_on_and_off(config: dict):
-    """config.yaml's geolocate settings, and the same with fine alignment off."""
+def fine_on_and_off(config: dict, fine_overrides: dict | None = None):
+    """config.yaml's geolocate settings (fine settings overridden by ``fine_overrides``), and
+    the same with fine alignment off."""
     base = geolocate_settings(config)
+    base["fine"].update(fine_overrides or {})
     return (geolocate_settings_from(base),
             geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}}))
 
 
-def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
-    on, off = fine_on_and_off(config)
+def score_scene(config: dict, scene: str, trials: int, seed: int, fine_overrides: dict) -> dict:
+    on, off = fine_on_and_off(config, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(config, scene, Path(tmp))
         reference = s.trial(s.truth, on, off)
@@ -194,14 +200,14 @@ def score_scene(config: dict, scene: str, trials: int, seed: int) -> dict:
         truth = s.truth.as_dict()
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "trials": trials,
             "seed": seed, "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --trials {trials} "
-                                     f"--seed {seed}",
+                                     f"--seed {seed}{_options(fine_overrides)}",
             "settings": dataclasses.asdict(on.fine), "truth": truth, "summary": summarise(rows),
             "reference_from_truth": reference, "results": rows, "machine": machine()}
 
 
-def score_from_dtm(config: dict, scene: str) -> dict:
+def score_from_dtm(config: dict, scene: str, fine_overrides: dict) -> dict:
     """One trial from the scene's own dtm.json placement (what the pipeline does)."""
-    on, off = fine_on_and_off(config)
+    on, off = fine_on_and_off(config, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(config, scene, Path(tmp))
         start = Placement.from_dict(read_json(s.results / "dtm.json")["best"])
@@ -214,8 +220,13 @@ def score_from_dtm(config: dict, scene: str) -> dict:
           f"{row['cameras_before']['p67_m']:.2f} | {row['cameras_after']['mean_m']:.2f} / "
           f"{row['cameras_after']['p67_m']:.2f} |", flush=True)
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "start": "dtm.json",
-            "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --from-dtm",
+            "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --from-dtm{_options(fine_overrides)}",
             "settings": dataclasses.asdict(on.fine), "truth": truth, "result": row, "machine": machine()}
+
+
+def _options(fine_overrides: dict) -> str:
+    names = {"backend": "--fine-backend", "learned_weights": "--fine-weights"}
+    return "".join(f" {names[k]} {v}" for k, v in fine_overrides.items())
 
 
 def print_table(records: list[dict]):
@@ -242,7 +253,10 @@ def main():
     parser.add_argument("--trials", type=int, default=24, help="start perturbations per scene (default 24)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the rotation / scale draws")
     parser.add_argument("--from-dtm", action="store_true", help="start from results/<scene>/dtm.json (one trial)")
+    parser.add_argument("--fine-backend", help="fine.backend to measure instead of config.yaml's")
+    parser.add_argument("--fine-weights", help="fine.learned_weights: a local keypoint-matcher checkpoint folder")
     args = parser.parse_args()
+    fine_overrides = {k: v for k, v in (("backend", args.fine_backend), ("learned_weights", args.fine_weights)) if v}
     logging.basicConfig(level=logging.WARNING)
     config = yaml.safe_load((REPO / "config.yaml").read_text())
     out = REPO / "benchmarks" / "results" / "fine_alignment.jsonl"
@@ -252,7 +266,8 @@ def main():
               "| camera mean / p67 (m), fine off | fine on |\n|---|---|---|---|---|---|")
     records = []
     for scene in args.scenes:
-        record = score_from_dtm(config, scene) if args.from_dtm else score_scene(config, scene, args.trials, args.seed)
+        record = (score_from_dtm(config, scene, fine_overrides) if args.from_dtm
+                  else score_scene(config, scene, args.trials, args.seed, fine_overrides))
         with out.open("a") as f:
             f.write(json.dumps(record, default=float) + "\n")
         records.append(record)

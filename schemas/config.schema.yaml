@@ -148,6 +148,7 @@ properties:
           backend: {enum: [dense, ecc, features, learned, none]}
           fallback: {enum: [dense, ecc, features, none]}
           learned_weights: {type: ["null", string]}
+          learned_min_score: {type: number, minimum: 0, maximum: 1}
           margin_m: {type: number, minimum: 0}
           max_shift_m: {type: number, exclusiveMinimum: 0}
           max_rotation_deg: {type: number, exclusiveMinimum: 0}

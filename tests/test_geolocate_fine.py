@@ -174,6 +174,57 @@ def test_none_and_learned_without_weights(pair, caplog):
         refine_placement(render, tile, _start(), FineSettings(backend="roma"), GSD)
 
 
+def _patch_matcher(outliers=0, seed=0):
+    """A stand-in for a learned matcher: 15x15 grey patches of the first image on a grid,
+    found in the second by NCC template matching (plus ``outliers`` confident wrong matches,
+    8-15 px off, inside the shift bound)."""
+    rng = np.random.default_rng(seed)
+
+    def match(rgb0, rgb1):
+        g0, g1 = (cv2.cvtColor(im, cv2.COLOR_RGB2GRAY).astype(np.float32) for im in (rgb0, rgb1))
+        pts0, pts1, scores = [], [], []
+        for y in range(8, g0.shape[0] - 8, 12):
+            for x in range(8, g0.shape[1] - 8, 12):
+                patch = g0[y - 7:y + 8, x - 7:x + 8]
+                if patch.std() < 2:
+                    continue
+                ncc = cv2.matchTemplate(g1, patch, cv2.TM_CCOEFF_NORMED)
+                _, best, _, (bx, by) = cv2.minMaxLoc(ncc)
+                pts0.append((x + 0.5, y + 0.5))
+                pts1.append((bx + 7.5, by + 7.5))
+                scores.append(best)
+        pts0, pts1, scores = np.array(pts0), np.array(pts1), np.array(scores)
+        wrong = rng.choice(len(pts0), outliers, replace=False)
+        angle, length = rng.uniform(0, 2 * np.pi, outliers), rng.uniform(8, 15, outliers)  # past RANSAC's 6 px
+        pts1[wrong] += np.c_[np.cos(angle), np.sin(angle)] * length[:, None]
+        scores[wrong] = 0.99
+        return pts0, pts1, scores
+
+    return match
+
+
+@pytest.mark.parametrize("start", [_start(), _start(-2.0, 2.5, -3.0, 0.98)], ids=["ne", "sw"])
+def test_learned_backend_turns_matches_into_the_placement(pair, start):
+    """The learned backend's geometry: whatever the matcher finds between the render and the
+    warped satellite, with a third of them made confident outliers, gives the true placement back."""
+    tile, render = pair
+    settings = FineSettings(backend="learned", learned_weights="(given to the test's matcher)", learned_min_score=0.5)
+    result = refine_placement(render, tile, start, settings, GSD, matcher=_patch_matcher(outliers=35))
+    after = placement_error(result.placement, TRUTH, 1.0)
+    assert result.backend == "learned" and result.accepted, result.reason
+    assert result.details["learned_matches"] > result.details["kept_matches"] > result.details["ransac_inliers"] >= 8
+    assert after["centre_error_m"] < 0.6
+    assert after["rotation_error_deg"] < 0.6
+
+
+def test_learned_backend_refuses_when_matches_are_weak(pair):
+    tile, render = pair
+    settings = FineSettings(backend="learned", learned_weights="(given to the test's matcher)", learned_min_score=1.01)
+    result = refine_placement(render, tile, _start(), settings, GSD, matcher=_patch_matcher())
+    assert not result.accepted and result.placement == _start()
+    assert "found no alignment" in result.reason and "matches score >= 1.01" in result.reason
+
+
 @pytest.mark.parametrize("start", [_start(), _start(-2.0, 2.5, -3.0, 0.98)], ids=["ne", "sw"])
 def test_features_backend_improves_or_refuses_cleanly(pair, start):
     """SIFT finds few reliable matches on a soft render: it may refuse (and says why)."""

@@ -26,9 +26,9 @@ Nelder-Mead on the score, shift and turn first, scale last), ``ecc`` (OpenCV's E
 to fine, translation -> Euclidean -> affine, projected to a similarity: one global
 correlation, so shadows pull it), ``features`` (SIFT on enlarged, equalised grey, matching
 guided by the DTM placement, ratio test, RANSAC similarity: soft renders give few
-matches, so it often refuses), ``learned`` (a cross-modal matcher from local weights: not
-part of this build, so it is skipped with the reason logged and the fallback runs) and
-``none``. Whatever a backend proposes is kept only when it moves the placement within the
+matches, so it often refuses), ``learned`` (a keypoint matcher from a local transformers
+checkpoint, e.g. MatchAnything's EfficientLoFTR: see :mod:`.matcher`; the same matching
+guard and RANSAC as ``features``; without weights the fallback runs, logged) and ``none``. Whatever a backend proposes is kept only when it moves the placement within the
 configured bounds and raises the objective by ``min_gain``; otherwise the DTM placement
 stands and the result says why.
 """
@@ -42,6 +42,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ..placement import Placement, fit_similarity_2d, wrap_degrees
+from .matcher import KeypointMatcher
 from .settings import FINE_BACKENDS, FineSettings
 
 log = logging.getLogger(__name__)
@@ -400,7 +401,12 @@ def _features(side, sat_rgb, base: Placement, settings: FineSettings, metres_per
     details["ratio_matches"] = len(src)
     if len(src) < settings.min_matches:
         return Proposal(None, {**details, "reason": f"{len(src)} matches pass the ratio test and shift bound"})
-    src, dst = np.array(src, np.float32), np.array(dst, np.float32)
+    return _ransac_proposal(np.array(src, np.float32), np.array(dst, np.float32), side, base, settings, details)
+
+
+def _ransac_proposal(src, dst, side, base: Placement, settings: FineSettings, details: dict) -> Proposal:
+    """The placement from matches between the render (``src``) and the satellite under the
+    DTM placement (``dst``), both in working pixels: a RANSAC similarity, refitted on its inliers."""
     thr = settings.ransac_px / (base.scale * side.factor)
     A, inliers = cv2.estimateAffinePartial2D(src, dst, method=cv2.RANSAC, ransacReprojThreshold=thr,
                                              maxIters=5000, confidence=0.999)
@@ -416,6 +422,36 @@ def _features(side, sat_rgb, base: Placement, settings: FineSettings, metres_per
 
 
 BACKENDS = {"dense": _dense, "ecc": _ecc, "features": _features}
+
+
+def learned_backend(matcher):
+    """The ``learned`` backend around a keypoint matcher (``(rgb0, rgb1) -> pts0, pts1,
+    scores``): the render against the satellite warped under the DTM placement (so the
+    matcher sees both the same way up), matches kept inside the coverage and the shift
+    bound, then the features backend's RANSAC similarity."""
+
+    def _learned(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float) -> Proposal:
+        shift_work = _bounds_zenith(base, settings, metres_per_sat_px) / side.factor
+        pad = int(np.ceil(shift_work + side.window))
+        sat_work, valid = warp_satellite(sat_rgb, base, side, pad)
+        to_uint8 = lambda rgb: (np.clip(rgb, 0, 1) * 255).round().astype(np.uint8)  # noqa: E731
+        uz, us, scores = matcher(to_uint8(side.rgb), to_uint8(sat_work))
+        details = {"learned_matches": len(uz)}
+        keep = scores >= settings.learned_min_score
+        for pts, mask, offset in ((uz, side.mask, 0), (us, valid, pad)):  # on covered render, on the tile
+            ij = np.floor(pts).astype(int)
+            inside = (ij[:, 0] >= 0) & (ij[:, 1] >= 0) & (ij[:, 0] < mask.shape[1]) & (ij[:, 1] < mask.shape[0])
+            keep &= inside
+            keep[inside] &= mask[ij[inside, 1], ij[inside, 0]]
+        us = us - pad  # satellite matches in the render's working pixels (under the DTM placement)
+        keep &= np.hypot(*(us - uz).T) <= shift_work + 2
+        details["kept_matches"] = int(keep.sum())
+        if keep.sum() < settings.min_matches:
+            return Proposal(None, {**details, "reason": f"{int(keep.sum())} matches score >= "
+                                                        f"{settings.learned_min_score} inside the coverage and shift bound"})
+        return _ransac_proposal(uz[keep].astype(np.float32), us[keep].astype(np.float32), side, base, settings, details)
+
+    return _learned
 
 
 # ----------------------------------------------------------------------------- the stage's entry point
@@ -461,18 +497,22 @@ def _unshift(p: Placement, origin) -> Placement:
 
 
 def refine_placement(zenith_rgba: np.ndarray, sat_rgb: np.ndarray, dtm: Placement, settings: FineSettings,
-                     metres_per_sat_px: float, footprint_scale: float | None = None) -> FineResult:
+                     metres_per_sat_px: float, footprint_scale: float | None = None, matcher=None) -> FineResult:
     """Refine ``dtm`` (zenith -> satellite pixels); ``metres_per_sat_px`` converts the bounds;
-    ``footprint_scale`` (satellite px per zenith px from the metric stage) centres the scale prior."""
+    ``footprint_scale`` (satellite px per zenith px from the metric stage) centres the scale prior;
+    ``matcher``: the learned backend's keypoint matcher, if already loaded (else it is loaded
+    from ``settings.learned_weights``)."""
     t0 = time.perf_counter()
     if settings.backend not in FINE_BACKENDS:
         raise ValueError(f"fine.backend must be one of {FINE_BACKENDS}, got {settings.backend!r}")
     if settings.fallback not in (*BACKENDS, "none"):
         raise ValueError(f"fine.fallback must be one of {(*BACKENDS, 'none')}, got {settings.fallback!r}")
     requested, backend, notes = settings.backend, settings.backend, {}
-    if backend == "learned":
-        why = ("no fine.learned_weights given in config" if not settings.learned_weights else
-               f"a learned matcher is not part of this build (weights {settings.learned_weights} not loaded)")
+    backends = dict(BACKENDS)
+    if backend == "learned" and settings.learned_weights:
+        backends["learned"] = learned_backend(matcher or KeypointMatcher(settings.learned_weights))
+    elif backend == "learned":
+        why = "no fine.learned_weights given in config"
         log.warning("fine alignment: learned backend skipped (%s); using %s", why, settings.fallback)
         notes["learned_skipped"] = why
         backend = settings.fallback
@@ -492,7 +532,7 @@ def refine_placement(zenith_rgba: np.ndarray, sat_rgb: np.ndarray, dtm: Placemen
         return FineResult(dtm, dtm, backend, requested, False,
                           f"only {before['pixels']} covered render pixels fall on the tile", before, None, None, notes,
                           time.perf_counter() - t0)
-    proposal = BACKENDS[backend](side, patch, local_dtm, settings, metres_per_sat_px)
+    proposal = backends[backend](side, patch, local_dtm, settings, metres_per_sat_px)
     notes.update(proposal.details)
     if proposal.placement is None:
         reason = f"{backend} found no alignment ({proposal.details.get('reason', 'failed')}); DTM placement kept"

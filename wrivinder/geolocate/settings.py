@@ -11,7 +11,8 @@ class FineSettings:
 
     backend: str = "dense"  # dense | ecc | features | learned | none
     fallback: str = "dense"  # what runs when backend: learned has no usable weights
-    learned_weights: str | None = None  # local path of a learned cross-modal matcher's weights
+    learned_weights: str | None = None  # local transformers keypoint-matching checkpoint (e.g. MatchAnything-ELoFTR)
+    learned_min_score: float = 0.2  # learned backend: matches scoring lower are dropped
     margin_m: float = 8.0  # satellite patch = the placed render's outline grown by this
     max_shift_m: float = 4.0  # a refinement that moves the centre further is refused
     max_rotation_deg: float = 8.0  # ... or turns it more
