@@ -38,7 +38,8 @@ def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str
     return unique_pairs(pairs), method
 
 
-def _match(database, pairs, pairs_file: Path, threads: int, exhaustive: bool):
+def match_pairs(database, pairs, pairs_file: Path, threads: int, exhaustive: bool):
+    """Match and verify ``pairs`` (all of them at once when ``exhaustive``) into ``database``."""
     matching = pycolmap.FeatureMatchingOptions()
     matching.num_threads = threads
     verification = pycolmap.TwoViewGeometryOptions()
@@ -53,7 +54,8 @@ def _match(database, pairs, pairs_file: Path, threads: int, exhaustive: bool):
                                verification_options=verification, device=pycolmap.Device.cpu)
 
 
-def _map(database, images_dir, work: Path, settings: SfmSettings) -> dict:
+def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
+    """Every model the mapper finds (id -> Reconstruction), written under ``work/models``."""
     out = work / "models"
     out.mkdir()
     if settings.mapper == "global":
@@ -99,7 +101,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
 
         t = time.perf_counter()
         pairs, pair_method = select_pairs(names, database, settings, rng)
-        _match(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive")
+        match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive")
         db = pycolmap.Database.open(str(database))
         verified = db.num_verified_image_pairs()
         db.close()
@@ -107,7 +109,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
         log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
 
         t = time.perf_counter()
-        models = _map(database, images_dir, work, settings)
+        models = map_models(database, images_dir, work, settings)
         seconds["mapping"] = time.perf_counter() - t
         if not models:
             raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
