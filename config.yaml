@@ -25,7 +25,6 @@ sfm:
   retrieval_k: 20
   vlad_words: 64
   sequential_overlap: 8
-  skeleton_images: 60          # + every pair of 60 evenly spaced photos: loop closures retrieval misses
   mapper: incremental          # or global (pycolmap's GLOMAP)
   init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair

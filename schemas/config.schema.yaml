@@ -21,7 +21,6 @@ properties:
       retrieval_k: {type: integer, minimum: 1}
       vlad_words: {type: integer, minimum: 2}
       sequential_overlap: {type: integer, minimum: 0}
-      skeleton_images: {type: integer, minimum: 0}
       mapper: {enum: [incremental, global]}
       init_min_tri_angle: {type: number, exclusiveMinimum: 0}
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}

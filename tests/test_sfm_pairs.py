@@ -1,7 +1,7 @@
 import numpy as np
 
 from wrivinder.sfm.pairs import (exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs,
-                                 skeleton_pairs, unique_pairs)
+                                 unique_pairs)
 
 
 def test_exhaustive_and_unique():
@@ -16,16 +16,6 @@ def test_sequential_pairs_follow_natural_order():
     assert not names_look_sequential(["front.jpg", "back.jpg"])
     assert sequential_pairs(names, 1) == [("IMG_1.jpg", "IMG_2.jpg"), ("IMG_2.jpg", "IMG_3.jpg"),
                                           ("IMG_3.jpg", "IMG_10.jpg")]
-
-
-def test_skeleton_pairs_span_the_walk_at_a_bounded_cost():
-    names = [f"walk_{i:04d}.jpg" for i in range(1, 301)]
-    pairs = skeleton_pairs(names[::-1], 60)
-    members = sorted({n for pair in pairs for n in pair})
-    assert len(members) == 60 and len(pairs) == 60 * 59 // 2
-    assert members[0] == "walk_0001.jpg" and members[-1] == "walk_0296.jpg"  # every 5th, start to end
-    assert ("walk_0001.jpg", "walk_0296.jpg") in pairs  # the loop's closure
-    assert len(skeleton_pairs(names[:40], 60)) == 40 * 39 // 2  # small scenes: all of them
 
 
 def test_vlad_retrieval_finds_images_of_the_same_place():

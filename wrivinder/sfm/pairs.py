@@ -1,9 +1,6 @@
 """Which image pairs to match: all of them for small scenes; for large ones, the top-k
-neighbours by a VLAD descriptor built from the scene's own SIFT features, sequential
-neighbours when the file names follow capture order, and every pair of an evenly spaced
-skeleton of the photos (loop closures that retrieval misses)."""
-
-import math
+neighbours by a VLAD descriptor built from the scene's own SIFT features, plus sequential
+neighbours when the file names follow capture order."""
 
 import re
 
@@ -31,16 +28,6 @@ def names_look_sequential(names) -> bool:
 def sequential_pairs(names, overlap: int) -> list[tuple[str, str]]:
     ordered = sorted(names, key=_natural_key)
     return [(ordered[i], ordered[j]) for i in range(len(ordered)) for j in range(i + 1, min(i + 1 + overlap, len(ordered)))]
-
-
-def skeleton_pairs(names, max_images: int) -> list[tuple[str, str]]:
-    """Every pair among at most ``max_images`` photos taken evenly along the (natural) name
-    order. Retrieval ranks a walk's own neighbours above the place revisited at its end, so a
-    loop can stay open; the skeleton matches every revisit among its photos at a cost fixed
-    by ``max_images``, not by the scene's size."""
-    ordered = sorted(names, key=_natural_key)
-    step = max(1, math.ceil(len(ordered) / max_images))
-    return exhaustive_pairs(ordered[::step])
 
 
 def vlad(descriptors: list[np.ndarray], n_words: int, rng: np.random.Generator, sample_per_image: int = 300) -> np.ndarray:

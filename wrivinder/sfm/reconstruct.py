@@ -14,8 +14,7 @@ from ..io import atomic_dir, write_json
 from ..scene import check_images
 from .features import extract
 from .settings import SfmSettings
-from .pairs import (exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, skeleton_pairs,
-                    unique_pairs)
+from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
 
 log = logging.getLogger(__name__)
 
@@ -32,9 +31,6 @@ def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str
     if names_look_sequential(names):
         pairs += sequential_pairs(names, settings.sequential_overlap)
         method += f"+sequential{settings.sequential_overlap}"
-    if settings.skeleton_images > 1:
-        pairs += skeleton_pairs(names, settings.skeleton_images)
-        method += f"+skeleton{settings.skeleton_images}"
     return unique_pairs(pairs), method
 
 
