@@ -24,7 +24,7 @@ sfm:
   exhaustive_max_images: 160   # above this, VLAD retrieval (+ sequential) pairs
   retrieval_k: 20
   vlad_words: 64
-  sequential_overlap: 8
+  sequential_overlap: 16       # 8 bent synth_area_02 (forced to retrieval) in 4 of 4 mapping runs; 16: 0 of 4
   mapper: incremental          # or global (pycolmap's GLOMAP)
   init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair

@@ -12,7 +12,7 @@ class SfmSettings:
     exhaustive_max_images: int = 120
     retrieval_k: int = 20
     vlad_words: int = 64
-    sequential_overlap: int = 8
+    sequential_overlap: int = 16
     mapper: str = "incremental"  # or "global" (pycolmap's GLOMAP)
     # COLMAP's defaults (16 deg, 0.95, 30) register 2 of 29 photos on a forward street walk
     # (Lund): its wide-baseline start pair triangulates too few points for the next poses.
