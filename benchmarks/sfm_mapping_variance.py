@@ -1,7 +1,7 @@
 """SfM mapping variance: how often a pair selection gives a straight model.
 
     .venv/bin/python benchmarks/sfm_mapping_variance.py synth_area_02 --runs 4 \
-        --set exhaustive_max_images=0 --set skeleton_images=0
+        --set exhaustive_max_images=0 --set sequential_overlap=8
 
 Multi-threaded incremental mapping is not reproducible, so one SfM run says little about a
 pair selection: the same database can give a straight model or a bent one. This extracts

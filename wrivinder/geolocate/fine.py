@@ -256,6 +256,14 @@ def _bounds_zenith(placement: Placement, settings: FineSettings, metres_per_sat_
     return settings.max_shift_m / (metres_per_sat_px * placement.scale)
 
 
+def _padded_satellite(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float):
+    """(max shift in working px, pad, satellite warped into the working frame under ``base``
+    with that pad, its validity): what the image-matching backends search in."""
+    shift_work = _bounds_zenith(base, settings, metres_per_sat_px) / side.factor
+    pad = int(np.ceil(shift_work + side.window))
+    return (shift_work, pad, *warp_satellite(sat_rgb, base, side, pad))
+
+
 def _dense(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float) -> Proposal:
     shift = _bounds_zenith(base, settings, metres_per_sat_px)
     step = max(1.0, settings.coarse_step_frac * side.window) * side.factor  # zenith px
@@ -328,9 +336,7 @@ ECC_LEVELS = ((4.0, cv2.MOTION_TRANSLATION, "translation"), (2.0, cv2.MOTION_EUC
 
 
 def _ecc(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float) -> Proposal:
-    shift_work = _bounds_zenith(base, settings, metres_per_sat_px) / side.factor
-    pad = int(np.ceil(shift_work + side.window))
-    sat_work, valid = warp_satellite(sat_rgb, base, side, pad)
+    _, pad, sat_work, valid = _padded_satellite(side, sat_rgb, base, settings, metres_per_sat_px)
     template = _ecc_image(side.rgb)
     target = _ecc_image(sat_work)
     W = np.array([[1, 0, pad], [0, 1, pad]], np.float32)
@@ -374,9 +380,7 @@ def _keypoints(sift, grey, mask, up):
 
 
 def _features(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float) -> Proposal:
-    shift_work = _bounds_zenith(base, settings, metres_per_sat_px) / side.factor
-    pad = int(np.ceil(shift_work + side.window))
-    sat_work, valid = warp_satellite(sat_rgb, base, side, pad)
+    shift_work, pad, sat_work, valid = _padded_satellite(side, sat_rgb, base, settings, metres_per_sat_px)
     up = 2 if max(side.shape) < 400 else 1
     sift = cv2.SIFT_create(contrastThreshold=0.01)  # blurred, low-contrast renders
     uz, dz = _keypoints(sift, _structure_grey(side.rgb, up), side.mask, up)
@@ -424,6 +428,10 @@ def _ransac_proposal(src, dst, side, base: Placement, settings: FineSettings, de
 BACKENDS = {"dense": _dense, "ecc": _ecc, "features": _features}
 
 
+def _to_uint8(rgb: np.ndarray) -> np.ndarray:
+    return (np.clip(rgb, 0, 1) * 255).round().astype(np.uint8)
+
+
 def learned_backend(matcher):
     """The ``learned`` backend around a keypoint matcher (``(rgb0, rgb1) -> pts0, pts1,
     scores``): the render against the satellite warped under the DTM placement (so the
@@ -431,14 +439,11 @@ def learned_backend(matcher):
     bound, then the features backend's RANSAC similarity."""
 
     def _learned(side, sat_rgb, base: Placement, settings: FineSettings, metres_per_sat_px: float) -> Proposal:
-        shift_work = _bounds_zenith(base, settings, metres_per_sat_px) / side.factor
-        pad = int(np.ceil(shift_work + side.window))
-        sat_work, valid = warp_satellite(sat_rgb, base, side, pad)
-        to_uint8 = lambda rgb: (np.clip(rgb, 0, 1) * 255).round().astype(np.uint8)  # noqa: E731
-        uz, us, scores = matcher(to_uint8(side.rgb), to_uint8(sat_work))
+        shift_work, pad, sat_work, valid = _padded_satellite(side, sat_rgb, base, settings, metres_per_sat_px)
+        uz, us, scores = matcher(_to_uint8(side.rgb), _to_uint8(sat_work))
         details = {"learned_matches": len(uz)}
         keep = scores >= settings.learned_min_score
-        for pts, mask, offset in ((uz, side.mask, 0), (us, valid, pad)):  # on covered render, on the tile
+        for pts, mask in ((uz, side.mask), (us, valid)):  # on the covered render, on the tile
             ij = np.floor(pts).astype(int)
             inside = (ij[:, 0] >= 0) & (ij[:, 1] >= 0) & (ij[:, 0] < mask.shape[1]) & (ij[:, 1] < mask.shape[0])
             keep &= inside
