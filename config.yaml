@@ -47,11 +47,22 @@ zenith:
   pixel_gsd_fraction: 0.5      # zenith pixel = half the satellite's ground sampling distance
   default_pixel_m: 0.1         # scenes without a satellite tile
   ground_band_frac: 0.35       # render splats within 0.35 x camera height of the ground plane
+  frame_radius_heights: 20.0   # frame over ground points within 20 camera heights (eye level: 33 m) of a camera
   segmentation:                # which SfM points are ground (README: Learned backends)
     backend: geometric         # geometric (plane below the cameras) | learned (needs weights; else geometric, logged)
     weights: null              # local transformers segmentation checkpoint folder; never downloaded
     downscale: 2.0             # photos read at 1/2 size before the model's own resizing
     ground_classes: null       # label names that are ground; null: the paper's (road, sidewalk, grass, ...)
+
+ortho:                         # zenith_ortho.png: the photos' own ground pixels on the ground plane
+  min_elevation_deg: 6.0       # views flatter than this over the ground are not used (eye level: ~16 m reach)
+  depth_tolerance: 0.1         # hidden where splats or SfM points are 10 % nearer than the ground point ...
+  depth_tolerance_heights: 0.25 # ... or 0.25 camera heights nearer (eye level: 0.4 m), whichever is less
+  depth_downscale: 8.0         # the occlusion depth is rendered at photo size / 8
+  photo_max_px: 1024
+  block_px: 256
+  min_views: 1
+  splat_occlusion_min_psnr: 20.0 # splats trained worse than this (held-out dB) do not occlude: SfM points only
 
 metric:
   backend: camera_height       # camera_height | known | mono_depth (needs depth_weights)
@@ -68,11 +79,14 @@ world2model:
   ransac_max_error_m: 5.0      # inlier threshold of the SfM->ground-truth similarity
 
 dtm:
-  backend: ncc                 # ncc (chroma NCC) | ncc_intensity | ncc_gradient | ncc_all | dtm (learned)
+  backend: ncc_auto            # ncc (chroma NCC) | ncc_intensity | ncc_gradient | ncc_all | ncc_auto (channels weighted by the render's colour) | dtm (learned)
+  sources: [ortho, splat]      # renders searched: zenith_ortho.png (the photos' ground), zenith.png (the splats)
   work_gsd_m: 0.3              # both images resampled to this many metres per pixel
   rotations: 36                # angles over the full turn (10 degree steps)
   scales: [0.8, 0.9, 1.0, 1.1, 1.2]  # x the metric stage's footprint (its scale is approximate: ~14 % off on synth_area_02)
-  heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy
+  heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy (coarser where it would pass max_heatmap_mb)
+  max_heatmap_mb: 64
+  max_score_mb: 1024           # larger NCC score volumes are reduced as computed: a 1 km tile at 0.3 m fits in 4 GB
   peaks: 5                     # next-best distinct placements reported beside the best
   prior: null                  # {lat: .., lon: .., radius_m: ..} searches only there
   network:                     # the Deep Template Matcher (backend: dtm)
@@ -107,7 +121,15 @@ geolocate:
     min_gain: 0.002            # ... or not raising the objective by this much
     scale_prior_sigma: 0.05    # objective = score - prior on the scale: the footprint's scale, trusted to 5 %
     scale_prior_weight: 0.01   # (null sigma: the score alone; it drifts 5-10 % in scale on small renders)
-    chroma_weight: 0.7         # score = 0.7 chroma NCC + 0.3 local NCC
+    chroma_weight: 0.7         # score = 0.7 chroma NCC + 0.3 local NCC ...
+    chroma_adaptive: true      # ... the 0.7 scaled by the render's colour (std of a*, b* / 8): grey scenes lean on local NCC
+  verdict:                     # placed or ambiguous (README: How much to trust a result)
+    candidates_per_source: 3   # best peaks of each render refined by fine alignment
+    agree_m: 5.0               # the two renders' best placements closer than this (and agree_deg) agree
+    agree_deg: 10.0
+    margin_full: 0.05          # objective lead over the next distinct candidate that counts as clear
+    edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge
+    min_confidence: 0.6        # below this: ambiguous (two renders that disagree give at most 0.5)
 
 scenes:
   # ---- MC-Sat scenes of the paper's Table 2 (data not shipped; put it under scenes_dir) ----
@@ -233,6 +255,14 @@ scenes:
                 lat: 47.3769, lon: 8.5417, alt: 410.0, satellite_supersample: 1}
 
   # ---- real photos with EXIF GPS, no satellite tile (SfM and World2Model only) ----
+  V1:  # independent generator (validation): exact truth; not shipped, present beside a checkout with ../shared
+    {root: ../shared/data/validation/V1, display_name: V1 (validation), dataset_type: Image Density,
+     source: independent synthetic generator, satellite_source: "synthetic ESRI-like (EPSG:3857, 0.3 m)",
+     image_count: 70}
+  V2:
+    {root: ../shared/data/validation/V2, display_name: V2 (validation), dataset_type: Reconstructed Area,
+     source: independent synthetic generator, satellite_source: "synthetic NAIP-like (UTM 33N, 0.5 m)",
+     image_count: 150}
   lund:
     {root: ../shared/data/lund, display_name: Lund street (OpenSfM sample), dataset_type: Street walk,
      source: OpenSfM sample data, satellite_source: none, image_count: 29}

@@ -4,6 +4,7 @@
 rule dtm:
     input:
         zenith_png="results/{scene}/zenith.png",
+        ortho_png="results/{scene}/zenith_ortho.png",
         footprint="results/{scene}/footprint.json",
         satellite=required_satellite,
     output:

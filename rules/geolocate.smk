@@ -1,10 +1,12 @@
-# Fine alignment of the placed render, the model -> world similarity, and the cameras' GPS.
+# The placement search's candidates verified by fine alignment and judged (placed or ambiguous),
+# the model -> world similarity, and the cameras' GPS.
 
 
 rule geolocate:
     input:
         dtm="results/{scene}/dtm.json",
         zenith_png="results/{scene}/zenith.png",
+        ortho_png="results/{scene}/zenith_ortho.png",
         zenith="results/{scene}/zenith.json",
         footprint="results/{scene}/footprint.json",
         sparse="results/{scene}/sparse",

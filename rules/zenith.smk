@@ -11,6 +11,33 @@ def segmentation_photos(wildcards):
     return scene_images(wildcards) if wcfg.segmentation_needs_photos(config) else []
 
 
+rule ortho:
+    """The photos' own ground pixels on the ground plane, in the zenith frame (true orthophoto)."""
+    input:
+        sparse="results/{scene}/sparse",
+        splat="results/{scene}/splat.ply",
+        splat_report="results/{scene}/splat.json",
+        zenith="results/{scene}/zenith.json",
+        images=scene_images,
+    output:
+        png="results/{scene}/zenith_ortho.png",
+        report="results/{scene}/zenith_ortho.json",
+    params:
+        settings=wcfg.ortho_settings(config),
+    conda:
+        "../envs/wrivinder.yaml"
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=15,
+    log:
+        stage_log("ortho"),
+    benchmark:
+        stage_benchmark("ortho")
+    script:
+        "../workflow_scripts/ortho.py"
+
+
 def mono_depth_sparse(wildcards):
     return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(config) else []
 

@@ -63,6 +63,7 @@ properties:
       default_pixel_m: {type: number, exclusiveMinimum: 0}
       ground_band_frac: {type: number, exclusiveMinimum: 0}
       max_pixels: {type: integer, minimum: 64}
+      frame_radius_heights: {type: number, exclusiveMinimum: 0}
       segmentation:
         type: object
         additionalProperties: false
@@ -71,6 +72,18 @@ properties:
           weights: {type: [string, "null"]}
           downscale: {type: number, minimum: 1}
           ground_classes: {type: [array, "null"], minItems: 1, items: {type: string}}
+  ortho:
+    type: object
+    additionalProperties: false
+    properties:
+      min_elevation_deg: {type: number, exclusiveMinimum: 0, maximum: 90}
+      depth_tolerance: {type: number, minimum: 0, maximum: 1}
+      depth_tolerance_heights: {type: number, minimum: 0}
+      depth_downscale: {type: number, minimum: 1}
+      photo_max_px: {type: integer, minimum: 64}
+      block_px: {type: integer, minimum: 16}
+      min_views: {type: integer, minimum: 1}
+      splat_occlusion_min_psnr: {type: number}
   metric:
     type: object
     additionalProperties: false
@@ -93,7 +106,8 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      backend: {enum: [ncc, ncc_intensity, ncc_gradient, ncc_all, dtm]}
+      backend: {enum: [ncc, ncc_intensity, ncc_gradient, ncc_all, ncc_auto, dtm]}
+      sources: {type: array, minItems: 1, uniqueItems: true, items: {enum: [ortho, splat]}}
       work_gsd_m: {type: number, exclusiveMinimum: 0}
       rotations: {type: integer, minimum: 1}
       rotation_prior: {enum: [none, manhattan]}
@@ -102,6 +116,8 @@ properties:
       prior_min_coherence: {type: number, minimum: 0, maximum: 1}
       scales: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
       heatmap_stride_px: {type: integer, minimum: 1}
+      max_heatmap_mb: {type: integer, minimum: 1}
+      max_score_mb: {type: integer, minimum: 1}
       peaks: {type: integer, minimum: 0}
       prior:
         type: ["null", object]
@@ -161,12 +177,23 @@ properties:
           blur_sat_px: {type: number, minimum: 0}
           window_sat_px: {type: number, exclusiveMinimum: 0}
           chroma_weight: {type: number, minimum: 0, maximum: 1}
+          chroma_adaptive: {type: boolean}
           coarse_step_frac: {type: number, exclusiveMinimum: 0}
           coarse_rotations: {type: integer, minimum: 1}
           starts: {type: integer, minimum: 1}
           sift_ratio: {type: number, exclusiveMinimum: 0, maximum: 1}
           ransac_px: {type: number, exclusiveMinimum: 0}
           min_matches: {type: integer, minimum: 2}
+      verdict:
+        type: object
+        additionalProperties: false
+        properties:
+          candidates_per_source: {type: integer, minimum: 1}
+          agree_m: {type: number, exclusiveMinimum: 0}
+          agree_deg: {type: number, exclusiveMinimum: 0}
+          margin_full: {type: number, exclusiveMinimum: 0}
+          edge_factor: {type: number, minimum: 0, maximum: 1}
+          min_confidence: {type: number, minimum: 0, maximum: 1}
   scenes:
     type: object
     propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}

@@ -38,3 +38,55 @@ def test_a_render_that_covers_nothing_is_refused():
     rgba[..., 3] = 0
     with pytest.raises(ValueError, match="too little ground"):
         ncc_score_maps(textured_tile(1), rgba, 1.0, ROTATIONS[:2], [1.0], "ncc")
+
+
+def test_auto_channels_follow_the_colour_the_render_holds():
+    from wrivinder.dtm.ncc import channel_weights
+
+    rng = np.random.default_rng(0)
+    grey = np.repeat(rng.uniform(0, 255, (40, 40, 1)), 3, axis=2)
+    colour = rng.uniform(0, 255, (40, 40, 3))
+    alpha = np.full((40, 40, 1), 255.0)
+    w_grey = channel_weights("ncc_auto", np.concatenate([grey, alpha], 2).astype(np.uint8))
+    w_colour = channel_weights("ncc_auto", np.concatenate([colour, alpha], 2).astype(np.uint8))
+    assert w_grey["chroma"] < 0.01 and abs(w_grey["intensity"] - 0.5) < 0.01
+    assert w_grey["intensity"] == w_grey["gradient"]
+    assert w_colour == {"chroma": 1.0}
+    assert channel_weights("ncc", None) == {"chroma": 1.0}
+    assert abs(sum(channel_weights("ncc_all", None).values()) - 1) < 1e-12
+
+
+def test_reduced_search_finds_the_same_peaks_as_the_full_volume():
+    from wrivinder.dtm.ncc import ncc_reduced_search
+    from wrivinder.dtm.window import Pooler, pooled_heatmap
+
+    rgba = render_like(4)
+    truth = Placement((150.0, 170.0), 200.0, 1.1, (60, 40))
+    tile = paste(textured_tile(2), rgba, truth)
+    rotations = ROTATIONS[::2]
+    full = ncc_score_maps(tile, rgba, 1.0, rotations, [0.9, 1.0, 1.1], "ncc_auto")
+    pooler = Pooler(full.shape[2:], 1.0, 1.0, tile.shape[:2], 4)
+    reduced = ncc_reduced_search(tile, rgba, 1.0, rotations, [0.9, 1.0, 1.1], pooler, None, "ncc_auto")
+    a, b = find_peaks(full, 1.0, 1.0, (60, 40), 3, 20.0), find_peaks(reduced, 1.0, 1.0, (60, 40), 3, 20.0)
+    for p, q in zip(a, b):
+        assert np.allclose(p.placement.centre_px, q.placement.centre_px, atol=1e-3)
+        assert abs(p.placement.rotation_deg - q.placement.rotation_deg) < 1e-3 and abs(p.score - q.score) < 1e-5
+        assert abs(p.scale_factor - q.scale_factor) < 1e-4
+    np.testing.assert_allclose(pooled_heatmap(full, 1.0, tile.shape[:2], 4), reduced.heat)
+    assert reduced.best.nbytes * 3 * len(rotations) == full.scores.nbytes  # one map, not S x R
+
+
+def test_reduced_search_keeps_to_the_prior_window():
+    from wrivinder.dtm.ncc import ncc_reduced_search
+    from wrivinder.dtm.window import Pooler
+
+    rgba = render_like(3)
+    truth = Placement((181.0, 143.0), 70.0, 1.0, (60, 40))
+    tile = paste(textured_tile(1), rgba, truth)
+    inside = np.zeros((321, 321), bool)
+    inside[200:260, 40:100] = True  # away from the truth
+    reduced = ncc_reduced_search(tile, rgba, 1.0, ROTATIONS, [1.0], Pooler((321, 321), 1.0, 1.0, (320, 320), 4),
+                                 inside, "ncc")
+    best = find_peaks(reduced, 1.0, 1.0, (60, 40), 0, 20.0)[0]
+    x, y = best.placement.centre_px
+    assert 40 <= x <= 100 and 200 <= y <= 260 and not np.isfinite(reduced.best[~inside]).any()

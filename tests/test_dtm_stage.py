@@ -9,7 +9,7 @@ from rasterio.transform import from_origin
 
 from wrivinder.dtm.settings import DtmSettings
 from wrivinder.dtm.stage import run_dtm
-from wrivinder.errors import InputError
+from wrivinder.errors import InputError, StageError
 from wrivinder.placement import Placement, placement_error
 
 GSD = 0.3  # UTM metres per pixel: the working resolution, so working = satellite pixels
@@ -35,7 +35,8 @@ def _inputs(tmp_path, truth: Placement, zenith_scale: float = 0.5):
 def _run(tmp_path, png, footprint, sat, **kw):
     out = tmp_path / "out"
     settings = DtmSettings(rotations=24, scales=(0.9, 1.0, 1.1), **kw)
-    report = run_dtm(png, footprint, sat, out / "dtm_heatmap.npy", out / "dtm_heatmap.png", out / "dtm.json", settings)
+    report = run_dtm({"splat": png}, footprint, sat, out / "dtm_heatmap.npy", out / "dtm_heatmap.png",
+                     out / "dtm.json", settings)
     return out, report
 
 
@@ -51,7 +52,8 @@ def test_stage_finds_the_render_and_writes_its_files(tmp_path):
     assert abs(x * 4 + 2 - 170) <= 4 and abs(y * 4 + 2 - 120) <= 4 and r == 7  # 105 degrees / 15
     assert cv2.imread(str(out / "dtm_heatmap.png")).shape[1] >= 800
     saved = json.loads((out / "dtm.json").read_text())
-    assert saved["version"] == 1 and len(saved["peaks"]) == 5 and saved["confidence"]["margin"] > 0
+    assert saved["version"] == 2 and saved["source"] == "splat"
+    assert len(saved["peaks"]) == 5 and saved["confidence"]["margin"] > 0
     assert all(p["distance_m"] > 5 for p in saved["peaks"])
 
 
@@ -79,3 +81,39 @@ def test_bad_inputs_are_named_and_leave_nothing(tmp_path):
     with pytest.raises(InputError, match="zenith.png.*RGBA"):
         _run(tmp_path, png, footprint, sat)
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_two_renders_are_both_searched_and_their_agreement_reported(tmp_path):
+    truth = Placement((170.0, 120.0), 105.0, 0.5, (120, 80))
+    png, footprint, sat = _inputs(tmp_path, truth)
+    mirrored = tmp_path / "zenith_ortho.png"  # a render that does not fit the tile where the other does
+    cv2.imwrite(str(mirrored), cv2.flip(cv2.imread(str(png), cv2.IMREAD_UNCHANGED), -1)[::-1])
+    out = tmp_path / "out"
+    report = run_dtm({"splat": png, "ortho": mirrored}, footprint, sat, out / "h.npy", out / "h.png", out / "d.json",
+                     DtmSettings(rotations=24, scales=(0.9, 1.0, 1.1)))
+    assert set(report["sources"]) == {"splat", "ortho"} and report["source"] == "splat"
+    err = placement_error(Placement.from_dict(report["sources"]["splat"]["best"]), truth, GSD)
+    assert err["centre_error_m"] < 0.5
+    (agree,) = report["agreement"]
+    assert agree["distance_m"] > 5 or agree["rotation_deg"] > 10  # the mirrored render lands elsewhere
+
+
+def test_a_render_larger_than_the_tile_is_refused_naming_the_tile(tmp_path):
+    truth = Placement((170.0, 120.0), 105.0, 0.5, (120, 80))
+    png, footprint, sat = _inputs(tmp_path, truth)
+    footprint.write_text(json.dumps({"W_px": 120 * 4.0, "H_px": 80 * 4.0}))  # 480 x 320 px on a 300 px tile
+    out = tmp_path / "out"
+    with pytest.raises(StageError, match="does not cover the scene") as err:
+        run_dtm({"splat": png}, footprint, sat, out / "h.npy", out / "h.png", out / "d.json", DtmSettings())
+    assert str(sat) in str(err.value)
+    assert not out.exists() or not list(out.iterdir())
+
+
+def test_a_search_too_large_for_memory_is_reduced_with_the_same_answer(tmp_path):
+    truth = Placement((170.0, 120.0), 105.0, 0.5, (120, 80))
+    inputs = _inputs(tmp_path, truth)
+    _, whole = _run(tmp_path / "whole", *inputs)
+    _, reduced = _run(tmp_path / "reduced", *inputs, max_score_mb=1)  # 24 x 3 maps of 301^2 floats: 25 MB
+    assert reduced["sources"]["splat"].get("reduced_search") and not whole["sources"]["splat"].get("reduced_search")
+    for key in ("centre_px", "rotation_deg", "scale"):
+        assert np.allclose(reduced["best"][key], whole["best"][key], atol=1e-4)

@@ -110,7 +110,7 @@ def _dtm(d, placement, name="dtm.json"):
 def _run(d, dtm, backend, out):
     out.mkdir(exist_ok=True)
     settings = GeolocateSettings(fine=FineSettings(backend=backend), ground_altitude_m=GROUND_ALT)
-    report = run_geolocate(dtm, d / "zenith.png", d / "zenith.json", d / "footprint.json", d / "sparse",
+    report = run_geolocate(dtm, {"splat": d / "zenith.png"}, d / "zenith.json", d / "footprint.json", d / "sparse",
                            d / "splat.ply", d / "satellite.tif", out / "cameras_gps.csv", out / "cameras.geojson",
                            out / "geolocate.json", settings)
     return report, pd.read_csv(out / "cameras_gps.csv")
@@ -147,7 +147,7 @@ def test_fine_alignment_recovers_the_cameras_from_an_offset_dtm(scene, tmp_path)
     fa = report["fine_alignment"]
     assert fa["accepted"] and fa["backend"] == "dense" and fa["score_after"]["score"] > fa["score_before"]["score"]
     saved = read_json(tmp_path / "dense" / "geolocate.json")
-    assert saved["version"] == 1 and saved["placement_dtm"]["centre_px"] == pytest.approx(list(dtm.centre_px))
+    assert saved["version"] == 2 and saved["placement_dtm"]["centre_px"] == pytest.approx(list(dtm.centre_px))
     assert Placement.from_dict(saved["placement"]) != dtm
     assert {"lat0", "lon0", "alt0"} <= set(saved["similarity"]["local_frame"])
     assert saved["correspondences"]["inliers"] > 0.9 * saved["correspondences"]["total"]

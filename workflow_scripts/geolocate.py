@@ -1,5 +1,5 @@
-"""Rule geolocate: dtm.json + zenith + footprint + sparse/ + splat.ply + satellite -> cameras_gps.csv,
-cameras.geojson, geolocate.json."""
+"""Rule geolocate: dtm.json + zenith renders + zenith.json + footprint + sparse/ + splat.ply + satellite
+-> cameras_gps.csv, cameras.geojson, geolocate.json."""
 import cv2  # noqa: F401  (before pycolmap)
 
 from wrivinder.config import geolocate_settings_from
@@ -7,7 +7,7 @@ from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.logs import logging_to
 
 with logging_to(snakemake.log[0]):
-    run_geolocate(snakemake.input.dtm, snakemake.input.zenith_png, snakemake.input.zenith, snakemake.input.footprint,
-                  snakemake.input.sparse, snakemake.input.splat, snakemake.input.satellite,
-                  snakemake.output.cameras, snakemake.output.geojson, snakemake.output.report,
-                  geolocate_settings_from(snakemake.params.settings))
+    renders = {"splat": snakemake.input.zenith_png, "ortho": snakemake.input.ortho_png}
+    run_geolocate(snakemake.input.dtm, renders, snakemake.input.zenith, snakemake.input.footprint,
+                  snakemake.input.sparse, snakemake.input.splat, snakemake.input.satellite, snakemake.output.cameras,
+                  snakemake.output.geojson, snakemake.output.report, geolocate_settings_from(snakemake.params.settings))

@@ -7,11 +7,12 @@ from pathlib import Path
 
 from .dtm.settings import DtmSettings, NetworkSettings, TrainSettings
 from .errors import InputError
-from .geolocate.settings import FineSettings, GeolocateSettings
+from .geolocate.settings import FineSettings, GeolocateSettings, VerdictSettings
 from .scene import LAYOUT_HELP, SceneLayout
 from .sfm.settings import SfmSettings
 from .splat.settings import DensifySettings, SplatSettings
 from .synthetic.settings import SyntheticSettings
+from .zenith.ortho import OrthoSettings
 from .zenith.settings import MetricSettings, SegmentationSettings, ZenithSettings
 
 
@@ -120,6 +121,14 @@ def zenith_settings_from(values: dict) -> ZenithSettings:
     return _pick(ZenithSettings, values, segmentation=_pick(SegmentationSettings, segmentation))
 
 
+def ortho_settings(config: dict) -> dict:
+    return vars(_pick(OrthoSettings, config.get("ortho", {})))
+
+
+def ortho_settings_from(values: dict) -> OrthoSettings:
+    return _pick(OrthoSettings, values)
+
+
 def segmentation_needs_photos(config: dict) -> bool:
     """The learned ground segmentation runs (backend learned with weights): the zenith rule reads the photos."""
     seg = config.get("zenith", {}).get("segmentation") or {}
@@ -166,8 +175,9 @@ def dtm_settings(config: dict) -> dict:
     section = dict(config["dtm"])
     network = vars(_pick(NetworkSettings, section.pop("network", {})))
     train = vars(_pick(TrainSettings, section.pop("train", {})))
-    if "scales" in section:
-        section["scales"] = tuple(section["scales"])
+    for key in ("scales", "sources"):
+        if key in section:
+            section[key] = tuple(section[key])
     return {**vars(_pick(DtmSettings, section, seed=config["seed"])), "network": network, "train": train}
 
 
@@ -181,9 +191,11 @@ def geolocate_settings(config: dict) -> dict:
     """Plain dict of the geolocate stage's settings (fine alignment as a nested dict), seed included."""
     section = dict(config.get("geolocate", {}))
     fine = vars(_pick(FineSettings, section.pop("fine", {})))
-    return {**vars(_pick(GeolocateSettings, section, seed=config["seed"])), "fine": fine}
+    verdict = vars(_pick(VerdictSettings, section.pop("verdict", {})))
+    return {**vars(_pick(GeolocateSettings, section, seed=config["seed"])), "fine": fine, "verdict": verdict}
 
 
 def geolocate_settings_from(values: dict) -> GeolocateSettings:
     values = dict(values)
-    return _pick(GeolocateSettings, values, fine=_pick(FineSettings, values.pop("fine", {})))
+    return _pick(GeolocateSettings, values, fine=_pick(FineSettings, values.pop("fine", {})),
+                 verdict=_pick(VerdictSettings, values.pop("verdict", {})))

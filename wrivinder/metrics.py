@@ -152,9 +152,12 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
             except ValueError as err:
                 geo["reason"] = str(err)
         if geolocate_json and Path(geolocate_json).is_file():
-            placement = read_json(geolocate_json).get("placement")
-            if placement is not None:
-                geo["placement"] = placement
+            located = read_json(geolocate_json)
+            if located.get("placement") is not None:
+                geo["placement"] = located["placement"]
+            geo["verdict"] = located.get("verdict")
+            geo["confidence"] = located.get("confidence")
+            geo["render_source"] = located.get("source")
     out["geolocation"] = geo
     out["world2model"] = _world2model_section(sparse_dir, truth, given, max_error_m, seed)
 
@@ -166,7 +169,8 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
 
     # Table 2's figures, flat (null when not available)
     out["summary"] = {"world2model_m": out["world2model"]["p67_m"], "p67_m": geo["p67_m"], "mean_m": geo["mean_m"],
-                      "centroid_m": geo["centroid_m"], "run_time_min": out["run_time_min"]}
+                      "centroid_m": geo["centroid_m"], "run_time_min": out["run_time_min"],
+                      "verdict": geo.get("verdict"), "confidence": geo.get("confidence")}
     return out
 
 
@@ -178,6 +182,11 @@ def run_metrics(out_json, **kwargs) -> dict:
              _fmt(s["world2model_m"]), _fmt(s["mean_m"]), _fmt(s["p67_m"]), _fmt(s["centroid_m"]), s["run_time_min"])
     if metrics["geolocation"]["reason"]:
         log.info("geolocation: %s", metrics["geolocation"]["reason"])
+    if s["verdict"] == "ambiguous":
+        log.warning("%s: the placement is AMBIGUOUS (confidence %.2f): these camera positions are a best guess",
+                    metrics["scene"], s["confidence"])
+    elif s["verdict"]:
+        log.info("%s: placed, confidence %.2f", metrics["scene"], s["confidence"])
     write_json(out_json, metrics)
     return metrics
 

@@ -21,7 +21,8 @@ FIGURES = [("run_time_min", "Run time (min)", 1), ("world2model_m", "World2Model
 DESCRIPTIVE = [("name", "Scene"), ("dataset_type", "Dataset type"), ("source", "Source dataset"),
                ("satellite_source", "Satellite source"), ("image_count", "Images")]
 COLUMNS = (["scene"] + [c for c, _ in DESCRIPTIVE] + ["images_registered", "ground_truth"]
-           + [c for c, _, _ in FIGURES] + ["paper_image_count"] + [f"paper_{c}" for c, _, _ in FIGURES]
+           + [c for c, _, _ in FIGURES] + ["verdict", "confidence", "paper_image_count"]
+           + [f"paper_{c}" for c, _, _ in FIGURES]
            + ["world2model_below_registration_rule", "notes"])
 NOT_AVAILABLE = "–"
 CAPTION = ("Wrivinder results per scene (Table 2's columns). Geolocation errors are ground distances on "
@@ -54,6 +55,8 @@ def table_row(metrics: dict, entry: dict) -> dict:
            "ground_truth": bool(metrics.get("ground_truth", False)),
            "paper_image_count": entry.get("image_count") if paper else None,
            "world2model_below_registration_rule": bool(w2m.get("below_registration_rule", False))}
+    row["verdict"] = summary.get("verdict") or ""
+    row["confidence"] = _number(summary.get("confidence"))
     for column, _, _ in FIGURES:
         row[column] = _number(summary.get(column))
         row[f"paper_{column}"] = _number(paper.get(column)) if paper else math.nan
@@ -102,6 +105,8 @@ def display_table(table: pd.DataFrame, notes: bool = True) -> pd.DataFrame:
                 text += f" ({_paper_cell(table[f'paper_{column}'].iloc[i])})"
             cells.append(text)
         out[header] = cells
+    out["Verdict"] = [f"{v} ({c:.2f})" if v and math.isfinite(c) else NOT_AVAILABLE
+                      for v, c in zip(table["verdict"], table["confidence"])]
     if notes:
         out["Notes"] = list(table["notes"])
     return pd.DataFrame(out)

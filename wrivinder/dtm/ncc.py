@@ -5,11 +5,12 @@ alone), intensity or gradient magnitude."""
 import cv2
 import numpy as np
 
+from ..colour import chroma_share
 from .images import erode, gradient_magnitude, grey, warp_template
-from .scores import ScoreMaps
+from .scores import ReducedScores, ScoreMaps
 
 MODES = {"ncc": ("chroma",), "ncc_intensity": ("intensity",), "ncc_gradient": ("gradient",),
-         "ncc_all": ("chroma", "intensity", "gradient")}
+         "ncc_all": ("chroma", "intensity", "gradient"), "ncc_auto": ("chroma", "intensity", "gradient")}
 
 
 def _structure(img: np.ndarray, mode: str) -> np.ndarray:
@@ -19,36 +20,143 @@ def _structure(img: np.ndarray, mode: str) -> np.ndarray:
     return g if mode == "intensity" else gradient_magnitude(g)
 
 
+def _match(image, template, mask) -> np.ndarray:
+    if template.ndim == 3:
+        mask = np.repeat(mask[..., None], template.shape[2], axis=2)
+    res = cv2.matchTemplate(image, template, cv2.TM_CCOEFF_NORMED, mask=mask)
+    return np.where(np.isfinite(res), np.clip(res, -1, 1), -1).astype(np.float32)
+
+
 def _masked_ncc(image_padded, pad, tile_shape, template, mask) -> np.ndarray:
     """Score for every centre (integer continuous coordinate 0..W, 0..H) of the tile."""
     h, w = template.shape[:2]
-    if template.ndim == 3:
-        mask = np.repeat(mask[..., None], template.shape[2], axis=2)
-    res = cv2.matchTemplate(image_padded, template, cv2.TM_CCOEFF_NORMED, mask=mask)
-    res = np.where(np.isfinite(res), np.clip(res, -1, 1), -1).astype(np.float32)
     y0, x0 = pad - h // 2, pad - w // 2
-    return res[y0:y0 + tile_shape[0] + 1, x0:x0 + tile_shape[1] + 1]
+    return _match(image_padded, template, mask)[y0:y0 + tile_shape[0] + 1, x0:x0 + tile_shape[1] + 1]
+
+
+def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int) -> np.ndarray:
+    """The same scores for the 3 x 3 centres around (y, x) only (NaN off the tile's grid)."""
+    h, w = template.shape[:2]
+    top, left = pad - h // 2 + y - 1, pad - w // 2 + x - 1
+    out = np.full((3, 3), np.nan, np.float32)
+    r0, c0 = max(top, 0), max(left, 0)
+    r1, c1 = min(top + h + 2, image_padded.shape[0]), min(left + w + 2, image_padded.shape[1])
+    if r1 - r0 < h or c1 - c0 < w:
+        return out
+    res = _match(image_padded[r0:r1, c0:c1], template, mask)
+    out[r0 - top:r0 - top + res.shape[0], c0 - left:c0 - left + res.shape[1]] = res
+    rows, cols = np.arange(y - 1, y + 2)[:, None], np.arange(x - 1, x + 2)[None, :]
+    out[(rows < 0) | (rows > tile_shape[0]) | (cols < 0) | (cols > tile_shape[1])] = np.nan
+    return out
+
+
+def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
+    """Weight of each channel in the score: a fixed backend's modes alike, or for ``ncc_auto``
+    chroma by the colour the render holds (:func:`~wrivinder.colour.chroma_share`) and the
+    rest shared by intensity and gradient."""
+    if backend != "ncc_auto":
+        return {m: 1.0 / len(MODES[backend]) for m in MODES[backend]}
+    c = chroma_share(zenith_rgba)
+    return {m: w for m, w in (("chroma", c), ("intensity", (1 - c) / 2), ("gradient", (1 - c) / 2)) if w > 0}
+
+
+class NccSearch:
+    """Masked NCC of one render's turned and scaled templates against the tile, map by map."""
+
+    def __init__(self, tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
+                 weights: dict):
+        self.weights = weights
+        self.rotations_deg = np.asarray(rotations_deg, float)
+        self.scale_factors = np.asarray(scale_factors, float)
+        self.templates = [[warp_template(zenith_rgba, r, base_scale * f) for r in rotations_deg]
+                          for f in scale_factors]
+        self.pad = max(max(t.mask.shape) for row in self.templates for t in row) // 2 + 1
+        fill = [float(v) for v in tile.reshape(-1, 3).mean(0)]
+        padded = cv2.copyMakeBorder(tile, *(4 * [self.pad]), cv2.BORDER_CONSTANT, value=fill)
+        self.images = {m: _structure(padded, m) for m in weights}
+        self.tile_shape = tile.shape[:2]
+
+    @property
+    def map_shape(self) -> tuple[int, int]:
+        return self.tile_shape[0] + 1, self.tile_shape[1] + 1
+
+    def _template(self, si: int, ri: int, mode: str):
+        t = self.templates[si][ri]
+        mask = erode(t.mask, 2) if mode == "gradient" else t.mask
+        if mask.sum() < 16:
+            raise ValueError("the zenith render covers too little ground to match")
+        return _structure(t.rgb, mode), mask
+
+    def score_map(self, si: int, ri: int) -> np.ndarray:
+        out = np.zeros(self.map_shape, np.float32)
+        for m, w in self.weights.items():
+            out += w * _masked_ncc(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m))
+        return out
+
+    def score_near(self, si: int, ri: int, y: int, x: int) -> np.ndarray:
+        out = np.zeros((3, 3), np.float32)
+        for m, w in self.weights.items():
+            out += w * _masked_ncc_at(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m), y, x)
+        return out
+
+    def neighbourhood(self, s: int, r: int, y: int, x: int, inside=None) -> np.ndarray:
+        """(3, 3, 3, 3) scores at (s, r, y, x) +- 1 (rotations wrap; NaN off the grid, -inf
+        outside the searched window ``inside``)."""
+        S, R = len(self.scale_factors), len(self.rotations_deg)
+        cube = np.full((3, 3, 3, 3), np.nan, np.float32)
+        for i, ss in enumerate(range(s - 1, s + 2)):
+            if 0 <= ss < S:
+                for j, rr in enumerate(range(r - 1, r + 2)):
+                    cube[i, j] = self.score_near(ss, rr % R, y, x)
+        if inside is not None:
+            ys, xs = np.arange(y - 1, y + 2), np.arange(x - 1, x + 2)
+            on_grid = ((ys >= 0) & (ys < inside.shape[0]))[:, None] & ((xs >= 0) & (xs < inside.shape[1]))[None, :]
+            searched = np.zeros((3, 3), bool)
+            searched[on_grid] = inside[np.clip(ys, 0, inside.shape[0] - 1)[:, None],
+                                       np.clip(xs, 0, inside.shape[1] - 1)[None, :]][on_grid]
+            cube[:, :, ~searched] = -np.inf
+        return cube
 
 
 def ncc_score_maps(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
-                   backend: str = "ncc", progress=None) -> ScoreMaps:
-    """``tile``: (H, W, 3) float32 at the working resolution; ``base_scale``: working pixels
-    per zenith pixel. Modes of the backend are averaged."""
-    modes = MODES[backend]
-    templates = [[warp_template(zenith_rgba, r, base_scale * s) for r in rotations_deg] for s in scale_factors]
-    pad = max(max(t.mask.shape) for row in templates for t in row) // 2 + 1
-    fill = [float(v) for v in tile.reshape(-1, 3).mean(0)]
-    padded = cv2.copyMakeBorder(tile, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=fill)
-    images = {m: _structure(padded, m) for m in modes}
-    H, W = tile.shape[:2]
-    scores = np.zeros((len(scale_factors), len(rotations_deg), H + 1, W + 1), np.float32)
-    for si, row in enumerate(templates):
-        for ri, t in enumerate(row):
-            for m in modes:
-                mask = erode(t.mask, 2) if m == "gradient" else t.mask
-                if mask.sum() < 16:
-                    raise ValueError("the zenith render covers too little ground to match")
-                scores[si, ri] += _masked_ncc(images[m], pad, (H, W), _structure(t.rgb, m), mask) / len(modes)
+                   backend: str = "ncc", progress=None, weights: dict | None = None) -> ScoreMaps:
+    """Every score map kept. ``tile``: (H, W, 3) float32 at the working resolution;
+    ``base_scale``: working pixels per zenith pixel. The channels' scores are averaged with
+    ``weights`` (mode -> weight; default: :func:`channel_weights` of the backend)."""
+    search = NccSearch(tile, zenith_rgba, base_scale, rotations_deg, scale_factors,
+                       channel_weights(backend, zenith_rgba) if weights is None else weights)
+    S, R = len(search.scale_factors), len(search.rotations_deg)
+    scores = np.zeros((S, R) + search.map_shape, np.float32)
+    for si in range(S):
+        for ri in range(R):
+            scores[si, ri] = search.score_map(si, ri)
             if progress is not None:
                 progress.update(1)
-    return ScoreMaps(scores, 1.0, np.asarray(rotations_deg, float), np.asarray(scale_factors, float))
+    return ScoreMaps(scores, 1.0, search.rotations_deg, search.scale_factors)
+
+
+def ncc_reduced_search(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
+                       pooler, inside=None, backend: str = "ncc", progress=None) -> ReducedScores:
+    """The same search in memory that grows with the tile, not with rotations x scales:
+    each map is folded into the best-so-far, pooled into the heatmap and dropped; a peak's
+    neighbourhood is recomputed when asked for. ``inside``: (H+1, W+1) bool window (prior)."""
+    search = NccSearch(tile, zenith_rgba, base_scale, rotations_deg, scale_factors,
+                       channel_weights(backend, zenith_rgba))
+    S, R = len(search.scale_factors), len(search.rotations_deg)
+    best = np.full(search.map_shape, -np.inf, np.float32)
+    arg = np.zeros(search.map_shape, np.int32)
+    heat = None
+    for si in range(S):
+        for ri in range(R):
+            score = search.score_map(si, ri)
+            if inside is not None:
+                score[~inside] = -np.inf
+            better = score > best
+            best[better], arg[better] = score[better], si * R + ri
+            pooled = pooler(score)
+            heat = np.full((S, R) + pooled.shape, -np.inf, np.float32) if heat is None else heat
+            heat[si, ri] = pooled
+            if progress is not None:
+                progress.update(1)
+    return ReducedScores(best, arg, heat, 1.0, search.rotations_deg, search.scale_factors,
+                         lambda s, r, y, x: search.neighbourhood(s, r, y, x, inside))

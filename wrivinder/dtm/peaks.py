@@ -28,20 +28,20 @@ class Peak:
 
 def refine_peak(maps, s: int, r: int, y: int, x: int):
     """Sub-cell centre, angle and scale factor around a grid maximum."""
-    sc = maps.scores
-    S, R, H, W = sc.shape
-    dx = _parabola_offset(sc[s, r, y, x - 1], sc[s, r, y, x], sc[s, r, y, x + 1]) if 0 < x < W - 1 else 0.0
-    dy = _parabola_offset(sc[s, r, y - 1, x], sc[s, r, y, x], sc[s, r, y + 1, x]) if 0 < y < H - 1 else 0.0
+    S, R = maps.shape[:2]
+    c = maps.neighbourhood(s, r, y, x)  # c[1, 1, 1, 1] is the maximum
+    dx = _parabola_offset(c[1, 1, 1, 0], c[1, 1, 1, 1], c[1, 1, 1, 2])
+    dy = _parabola_offset(c[1, 1, 0, 1], c[1, 1, 1, 1], c[1, 1, 2, 1])
     rot = maps.rotations_deg
     dr, step = 0.0, 0.0
     if R > 2:  # between evenly spaced neighbouring angles only (a prior may leave gaps)
         left, right = (rot[r] - rot[(r - 1) % R]) % 360, (rot[(r + 1) % R] - rot[r]) % 360
         if abs(left - right) < 1e-6:
             step = right
-            dr = _parabola_offset(sc[s, (r - 1) % R, y, x], sc[s, r, y, x], sc[s, (r + 1) % R, y, x])
+            dr = _parabola_offset(c[1, 0, 1, 1], c[1, 1, 1, 1], c[1, 2, 1, 1])
     factor = maps.scale_factors[s]
     if 0 < s < S - 1:
-        ds = _parabola_offset(sc[s - 1, r, y, x], sc[s, r, y, x], sc[s + 1, r, y, x])
+        ds = _parabola_offset(c[0, 1, 1, 1], c[1, 1, 1, 1], c[2, 1, 1, 1])
         neighbour = maps.scale_factors[s + 1] if ds > 0 else maps.scale_factors[s - 1]
         factor = factor * (neighbour / factor) ** abs(ds)
     return maps.centre_of(x + dx, y + dy), float(rot[r] + dr * step), float(factor)
@@ -50,19 +50,17 @@ def refine_peak(maps, s: int, r: int, y: int, x: int):
 def find_peaks(maps, work_per_sat: float, base_scale_sat: float, zenith_size, count: int, separation_px: float):
     """Best placement and up to ``count`` more, each ``separation_px`` (working pixels) from
     the ones before; placements in satellite pixels."""
-    sc = maps.scores
-    best_over = sc.max(axis=(0, 1))
-    arg_over = sc.reshape(-1, *sc.shape[2:]).argmax(0)
+    best_over, arg_over = maps.best_and_arg()
     free = np.isfinite(best_over)
     ys, xs = np.mgrid[0:best_over.shape[0], 0:best_over.shape[1]] * maps.stride
     peaks = []
     while len(peaks) < count + 1 and free.any():
         y, x = np.unravel_index(np.where(free, best_over, -np.inf).argmax(), best_over.shape)
-        s, r = np.unravel_index(arg_over[y, x], sc.shape[:2])
+        s, r = np.unravel_index(arg_over[y, x], maps.shape[:2])
         centre, rotation, factor = refine_peak(maps, s, r, y, x)
         placement = Placement(tuple(centre / work_per_sat), rotation % 360.0, base_scale_sat * factor,
                               tuple(zenith_size))
-        peaks.append(Peak(placement, float(sc[s, r, y, x]), factor))
+        peaks.append(Peak(placement, float(best_over[y, x]), factor))
         free &= np.hypot(xs - x * maps.stride, ys - y * maps.stride) > separation_px
     if not peaks:
         raise ValueError("no candidate placement lies in the search window")

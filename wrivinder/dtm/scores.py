@@ -1,6 +1,10 @@
-"""What every matcher returns: a score per candidate centre, rotation and scale."""
+"""What every matcher returns: a score per candidate centre, rotation and scale, either
+kept whole (``ScoreMaps``) or reduced as it is computed (``ReducedScores``: the best over
+rotations and scales per centre, the pooled heatmap, and the neighbourhood of any peak
+recomputed on demand), so that a large tile is searched in bounded memory."""
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -18,3 +22,52 @@ class ScoreMaps:
 
     def centre_of(self, x, y) -> np.ndarray:
         return np.array([x * self.stride, y * self.stride], float)
+
+    @property
+    def shape(self) -> tuple:
+        return self.scores.shape
+
+    def best_and_arg(self) -> tuple[np.ndarray, np.ndarray]:
+        """(H, W) best score over scales and rotations, and its flat (scale, rotation) index."""
+        sc = self.scores
+        return sc.max(axis=(0, 1)), sc.reshape(-1, *sc.shape[2:]).argmax(0)
+
+    def neighbourhood(self, s: int, r: int, y: int, x: int) -> np.ndarray:
+        """(3, 3, 3, 3) scores at (s, r, y, x) +- 1 each (rotations wrap; NaN off the grid)."""
+        S, R, H, W = self.scores.shape
+        out = np.full((3, 3, 3, 3), np.nan, np.float32)
+        for i, ss in enumerate(range(s - 1, s + 2)):
+            if not 0 <= ss < S:
+                continue
+            for j, rr in enumerate(range(r - 1, r + 2)):
+                for k, yy in enumerate(range(y - 1, y + 2)):
+                    for m, xx in enumerate(range(x - 1, x + 2)):
+                        if 0 <= yy < H and 0 <= xx < W:
+                            out[i, j, k, m] = self.scores[ss, rr % R, yy, xx]
+        return out
+
+
+@dataclass
+class ReducedScores:
+    """The search reduced as it ran: memory O(H W) instead of O(S R H W)."""
+
+    best: np.ndarray  # (H, W) best score over scales and rotations (-inf: not searched)
+    arg: np.ndarray  # (H, W) flat (scale, rotation) index of the best
+    heat: np.ndarray  # (S, R, h, w) pooled heatmap, made while searching
+    stride: float
+    rotations_deg: np.ndarray
+    scale_factors: np.ndarray
+    local: Callable[[int, int, int, int], np.ndarray]  # (s, r, y, x) -> its (3, 3, 3, 3) neighbourhood
+
+    def centre_of(self, x, y) -> np.ndarray:
+        return np.array([x * self.stride, y * self.stride], float)
+
+    @property
+    def shape(self) -> tuple:
+        return (len(self.scale_factors), len(self.rotations_deg)) + self.best.shape
+
+    def best_and_arg(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.best, self.arg
+
+    def neighbourhood(self, s: int, r: int, y: int, x: int) -> np.ndarray:
+        return self.local(s, r, y, x)

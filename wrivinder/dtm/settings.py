@@ -24,7 +24,8 @@ class TrainSettings:
 
 @dataclass(frozen=True)
 class DtmSettings:
-    backend: str = "ncc"  # ncc | ncc_intensity | ncc_gradient | dtm
+    backend: str = "ncc_auto"  # ncc | ncc_intensity | ncc_gradient | ncc_all | ncc_auto | dtm
+    sources: tuple = ("ortho", "splat")  # renders searched: the photos' ground mosaic, the splats seen from above
     work_gsd_m: float = 0.3  # matching resolution; the tile is resampled to it
     rotations: int = 36  # search angles over the full turn (the zenith x axis knows no north)
     rotation_prior: str = "none"  # none | manhattan: only angles that align the dominant directions
@@ -32,7 +33,9 @@ class DtmSettings:
     prior_step_deg: float = 3.0
     prior_min_coherence: float = 0.1  # below this in either image, the full turn is searched
     scales: tuple = (0.9, 1.0, 1.1)  # x the metric stage's footprint scale
-    heatmap_stride_px: int = 4  # satellite-pixel grid of dtm_heatmap.npy
+    heatmap_stride_px: int = 4  # satellite-pixel grid of dtm_heatmap.npy (coarser past max_heatmap_mb)
+    max_heatmap_mb: int = 64  # dtm_heatmap.npy's size bound
+    max_score_mb: int = 1024  # NCC score maps larger than this are reduced as they are computed
     peaks: int = 5  # reported besides the best, each at least a template radius apart
     prior: dict | None = None  # {lat, lon, radius_m}: search only there (default: the whole tile)
     network: NetworkSettings = field(default_factory=NetworkSettings)

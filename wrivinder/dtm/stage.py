@@ -12,21 +12,38 @@ from tqdm import tqdm
 from ..errors import StageError
 from ..io import atomic_path, read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
+from ..placement import Placement, placement_error
 from ..scene import load_satellite
 from ..zenith.png import read_rgba_png
 from .images import resample_tile
-from .ncc import MODES, ncc_score_maps
+from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks
 from .picture import heatmap_picture
+from .scores import ScoreMaps
 from .settings import DtmSettings
-from .window import apply_prior, pooled_heatmap
+from .window import Pooler, apply_prior, pooled_heatmap, prior_mask
 
 log = logging.getLogger(__name__)
 
 
-def score_maps(backend, tile, rgba, base_scale, rotations, factors, settings: DtmSettings, progress):
+def heatmap_stride(sat_shape, maps: int, settings: DtmSettings) -> int:
+    """The heatmap's satellite-pixel cell: the configured one, coarser where (scales x
+    rotations) maps of it would pass ``max_heatmap_mb``."""
+    cells = settings.max_heatmap_mb * 2 ** 20 / 4 / maps
+    return max(settings.heatmap_stride_px, int(np.ceil(np.sqrt(sat_shape[0] * sat_shape[1] / cells))))
+
+
+def score_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress):
+    """Every map kept, or for an NCC search whose maps would pass ``max_score_mb``, reduced as they come."""
+    backend = settings.backend
     if backend in MODES:
+        volume_mb = len(rotations) * len(factors) * (tile.shape[0] + 1) * (tile.shape[1] + 1) * 4 / 2 ** 20
+        if volume_mb > settings.max_score_mb:
+            log.info("dtm: %.0f MB of score maps; reduced as they are computed (max_score_mb %d)", volume_mb,
+                     settings.max_score_mb)
+            return ncc_reduced_search(tile, rgba, base_scale, rotations, factors, pooler, inside, backend,
+                                      progress), {"reduced_search": True}
         return ncc_score_maps(tile, rgba, base_scale, rotations, factors, backend, progress), {}
     if backend == "dtm":
         from .matcher import dtm_score_maps  # torch only when the learned matcher runs
@@ -47,46 +64,105 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
     if rotations is None:
         rotations = np.arange(settings.rotations) * 360.0 / settings.rotations
     factors = np.asarray(settings.scales, float)
+    map_shape = (tile.shape[0] + 1, tile.shape[1] + 1)  # the NCC grid: every working pixel corner
+    stride = heatmap_stride(sat_rgb.shape[:2], len(rotations) * len(factors), settings)
+    inside = prior_mask(map_shape, 1.0, grid, work_per_sat, settings.prior)
     with tqdm(total=len(rotations) * len(factors), desc=f"dtm {settings.backend}", unit="template",
               mininterval=5, disable=None) as progress:
-        maps, training = score_maps(settings.backend, tile, rgba, sat_per_zen * work_per_sat, rotations, factors,
+        maps, training = score_maps(tile, rgba, sat_per_zen * work_per_sat, rotations, factors,
+                                    Pooler(map_shape, 1.0, work_per_sat, sat_rgb.shape[:2], stride), inside,
                                     settings, progress)
-    searched = apply_prior(maps, grid, work_per_sat, settings.prior)
+    searched = apply_prior(maps, grid, work_per_sat, settings.prior) if isinstance(maps, ScoreMaps) \
+        else int(np.isfinite(maps.best).sum())
     radius = 0.5 * min(rgba.shape[:2]) * sat_per_zen * work_per_sat
     peaks = find_peaks(maps, work_per_sat, sat_per_zen, (rgba.shape[1], rgba.shape[0]), settings.peaks, radius)
-    return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched,
+    return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched, "heatmap_stride_px": stride,
                          "rotation_prior": {"kind": settings.rotation_prior, **orientation}, **training}
 
 
-def run_dtm(zenith_png, footprint_json, satellite, heatmap_npy, heatmap_png, dtm_json, settings: DtmSettings) -> dict:
-    t0 = time.perf_counter()
-    rgba = read_rgba_png(zenith_png)
-    if (rgba[..., 3] > 127).sum() < 64:
-        raise StageError(f"{zenith_png}: the zenith render covers almost no ground; nothing to match")
-    sat = load_satellite(satellite)
-    gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
-    sat_per_zen = sat_per_zenith_px(read_json(footprint_json), (rgba.shape[1], rgba.shape[0]), footprint_json)
+def _source_result(name, rgba, sat, gsd, sat_per_zen, settings: DtmSettings) -> dict:
+    """One render searched: its peaks (satellite pixels), pooled heatmap and report."""
     maps, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
-    heat = pooled_heatmap(maps, info["work_per_sat_px"], sat.rgb.shape[:2], settings.heatmap_stride_px)
-    with atomic_path(heatmap_npy) as tmp:
-        np.save(tmp, heat)
-    with atomic_path(heatmap_png) as tmp:
-        if not cv2.imwrite(str(tmp), heatmap_picture(sat.rgb, heat.max(axis=(0, 1)), peaks)):
-            raise OSError(f"could not write {heatmap_png}")
+    heat = pooled_heatmap(maps, info["work_per_sat_px"], sat.rgb.shape[:2], info["heatmap_stride_px"])
     best = peaks[0]
     others = [{**p.as_dict(), "distance_m": float(np.hypot(*np.subtract(p.placement.centre_px,
                                                                          best.placement.centre_px)) * gsd)}
               for p in peaks[1:]]
-    report = {"backend": settings.backend, "best": best.as_dict(), "peaks": others, "confidence": confidence(peaks),
-              "satellite_gsd_m": gsd, "sat_per_zenith_px": sat_per_zen,
-              "heatmap": {"file": Path(heatmap_npy).name, "shape": list(heat.shape),
-                          "stride_px": settings.heatmap_stride_px,
+    report = {"source": name, "best": best.as_dict(), "peaks": others, "confidence": confidence(peaks),
+              "coverage": float((rgba[..., 3] > 127).mean()),
+              "rotations_deg": maps.rotations_deg, "scale_factors": maps.scale_factors, **info}
+    return {"peaks": peaks, "heat": heat, "report": report}
+
+
+def source_agreement(a: dict, b: dict, gsd: float) -> dict:
+    """How far apart two renders' best placements are (metres, degrees)."""
+    error = placement_error(Placement.from_dict(a["best"]), Placement.from_dict(b["best"]), gsd)
+    return {"sources": [a["source"], b["source"]], "distance_m": error["centre_error_m"],
+            "rotation_deg": error["rotation_error_deg"]}
+
+
+def unusable_reason(rgba, sat_per_zen: float, tile_shape) -> str | None:
+    """Why a render cannot be searched on this tile, or None: too little coverage, or what
+    it covers is larger than the tile (the tile does not cover the scene)."""
+    ys, xs = np.nonzero(rgba[..., 3] > 127)
+    if xs.size < 64:
+        return "the render covers almost no ground"
+    w, h = (xs.max() - xs.min() + 1) * sat_per_zen, (ys.max() - ys.min() + 1) * sat_per_zen
+    if w > tile_shape[1] or h > tile_shape[0]:
+        return (f"the ground it covers spans {w:.0f} x {h:.0f} satellite px, more than the tile's "
+                f"{tile_shape[1]} x {tile_shape[0]}: the tile does not cover the scene")
+    return None
+
+
+def run_dtm(renders: dict, footprint_json, satellite, heatmap_npy, heatmap_png, dtm_json,
+            settings: DtmSettings) -> dict:
+    """``renders``: source name -> RGBA PNG in the zenith frame (``splat``: zenith.png,
+    ``ortho``: zenith_ortho.png); each of ``settings.sources`` given is searched."""
+    t0 = time.perf_counter()
+    sat = load_satellite(satellite)
+    gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
+    results, skipped = {}, {}
+    for name in settings.sources:
+        if name not in renders:
+            continue
+        rgba = read_rgba_png(renders[name])
+        sat_per_zen = sat_per_zenith_px(read_json(footprint_json), (rgba.shape[1], rgba.shape[0]), footprint_json)
+        why = unusable_reason(rgba, sat_per_zen, sat.rgb.shape[:2])
+        if why:
+            skipped[name] = why
+            log.warning("dtm: %s render %s not searched: %s", name, renders[name], why)
+            continue
+        results[name] = _source_result(name, rgba, sat, gsd, sat_per_zen, settings)
+        r = results[name]["report"]
+        log.info("dtm %s on the %s render: best at satellite px (%.1f, %.1f), %.1f deg, x%.2f, score %.3f "
+                 "(peak/second %.3f)", settings.backend, name, *r["best"]["centre_px"], r["best"]["rotation_deg"],
+                 r["best"]["scale_factor"], r["best"]["score"], r["confidence"]["peak_to_second"])
+    if not results:
+        raise StageError(f"{satellite}: no zenith render can be searched on this tile "
+                         f"({'; '.join(f'{k}: {v}' for k, v in skipped.items()) or 'none given'})")
+    # the lead source: the one whose best stands out most over its own next peak
+    lead = max(results, key=lambda n: results[n]["report"]["confidence"]["peak_to_second"])
+    chosen = results[lead]
+    with atomic_path(heatmap_npy) as tmp:
+        np.save(tmp, chosen["heat"])
+    with atomic_path(heatmap_png) as tmp:
+        if not cv2.imwrite(str(tmp), heatmap_picture(sat.rgb, chosen["heat"].max(axis=(0, 1)), chosen["peaks"])):
+            raise OSError(f"could not write {heatmap_png}")
+    names = list(results)
+    agreement = [source_agreement(results[a]["report"], results[b]["report"], gsd)
+                 for i, a in enumerate(names) for b in names[i + 1:]]
+    lead_report = chosen["report"]
+    report = {"version": 2, "backend": settings.backend, "source": lead, "best": lead_report["best"],
+              "peaks": lead_report["peaks"], "confidence": lead_report["confidence"],
+              "sources": {n: results[n]["report"] for n in names}, "skipped_sources": skipped,
+              "agreement": agreement, "satellite_gsd_m": gsd,
+              "heatmap": {"file": Path(heatmap_npy).name, "source": lead, "shape": list(chosen["heat"].shape),
+                          "stride_px": lead_report["heatmap_stride_px"],
                           "axes": "scale, rotation, row cell, column cell",
-                          "rotations_deg": maps.rotations_deg, "scale_factors": maps.scale_factors},
-              "prior": settings.prior, **info, "seconds": time.perf_counter() - t0}
+                          "rotations_deg": lead_report["rotations_deg"], "scale_factors": lead_report["scale_factors"]},
+              "prior": settings.prior, "seconds": time.perf_counter() - t0}
     write_json(dtm_json, report)
-    log.info("dtm %s: best at satellite px (%.1f, %.1f), %.1f deg, x%.2f, score %.3f (next %.3f, %.1f m away), %.0f s",
-             settings.backend, *best.placement.centre_px, best.placement.rotation_deg, best.scale_factor, best.score,
-             peaks[1].score if len(peaks) > 1 else float("nan"), others[0]["distance_m"] if others else float("nan"),
-             report["seconds"])
+    for a in agreement:
+        log.info("dtm: %s and %s renders' best placements are %.1f m and %.1f deg apart", *a["sources"],
+                 a["distance_m"], a["rotation_deg"])
     return report

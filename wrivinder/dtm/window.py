@@ -7,36 +7,59 @@ from ..geodesy import GeoGrid, geodesic_distance_m
 from .scores import ScoreMaps
 
 
-def apply_prior(maps: ScoreMaps, grid: GeoGrid, work_per_sat: float, prior: dict | None) -> int:
-    """Candidates outside ``prior`` ({lat, lon, radius_m}) score -inf; returns how many remain."""
+def prior_mask(shape, stride: float, grid: GeoGrid, work_per_sat: float, prior: dict | None):
+    """(H, W) bool: the candidate centres inside ``prior`` ({lat, lon, radius_m}); None
+    without a prior (every centre is searched)."""
     if prior is None:
-        return int(np.isfinite(maps.scores[0, 0]).sum())
-    H, W = maps.scores.shape[2:]
-    cols = np.arange(W) * maps.stride / work_per_sat
-    rows = np.arange(H) * maps.stride / work_per_sat
+        return None
+    H, W = shape
+    cols = np.arange(W) * stride / work_per_sat
+    rows = np.arange(H) * stride / work_per_sat
     cc, rr = np.meshgrid(cols, rows)
     lon, lat = grid.pixel_to_lonlat(cc.ravel(), rr.ravel())
-    dist = geodesic_distance_m(lat, lon, prior["lat"], prior["lon"]).reshape(H, W)
-    inside = dist <= prior["radius_m"]
+    inside = geodesic_distance_m(lat, lon, prior["lat"], prior["lon"]).reshape(H, W) <= prior["radius_m"]
     if not inside.any():
         raise ValueError(f"the prior region ({prior['lat']}, {prior['lon']}, {prior['radius_m']} m) "
                          "does not overlap the satellite tile")
+    return inside
+
+
+def apply_prior(maps: ScoreMaps, grid: GeoGrid, work_per_sat: float, prior: dict | None) -> int:
+    """Candidates outside ``prior`` ({lat, lon, radius_m}) score -inf; returns how many remain."""
+    inside = prior_mask(maps.shape[2:], maps.stride, grid, work_per_sat, prior)
+    if inside is None:
+        return int(np.isfinite(maps.scores[0, 0]).sum())
     maps.scores[:, :, ~inside] = -np.inf
     return int(inside.sum())
 
 
-def pooled_heatmap(maps: ScoreMaps, work_per_sat: float, sat_shape, stride_px: int) -> np.ndarray:
-    """(S, R, ceil(H/stride), ceil(W/stride)) float32: cell (y, x) holds the best score of the
-    centres inside satellite pixels [x*stride, (x+1)*stride) x [y*stride, (y+1)*stride)."""
-    H, W = maps.scores.shape[2:]
-    out_h, out_w = -(-sat_shape[0] // stride_px), -(-sat_shape[1] // stride_px)
-    cell_x = np.minimum((np.arange(W) * maps.stride / work_per_sat // stride_px).astype(int), out_w - 1)
-    cell_y = np.minimum((np.arange(H) * maps.stride / work_per_sat // stride_px).astype(int), out_h - 1)
-    out = np.full(maps.scores.shape[:2] + (out_h, out_w), -np.inf, np.float32)
-    starts_x = np.searchsorted(cell_x, np.arange(out_w))
-    starts_y = np.searchsorted(cell_y, np.arange(out_h))
-    keep_x, keep_y = starts_x < W, starts_y < H  # cells no candidate centre falls in stay -inf
-    cols = np.maximum.reduceat(maps.scores, starts_x[keep_x], axis=3)
-    both = np.maximum.reduceat(cols, starts_y[keep_y], axis=2)
-    out[:, :, np.flatnonzero(keep_y)[:, None], np.flatnonzero(keep_x)[None, :]] = both
-    return out
+class Pooler:
+    """Max-pools score maps of one grid onto a coarse satellite-pixel grid: cell (y, x)
+    holds the best score of the centres inside satellite pixels [x*stride, (x+1)*stride) x
+    [y*stride, (y+1)*stride); cells no candidate centre falls in stay -inf."""
+
+    def __init__(self, map_shape, map_stride: float, work_per_sat: float, sat_shape, stride_px: int):
+        H, W = map_shape
+        self.out_shape = (-(-sat_shape[0] // stride_px), -(-sat_shape[1] // stride_px))
+        out_h, out_w = self.out_shape
+        cell_x = np.minimum((np.arange(W) * map_stride / work_per_sat // stride_px).astype(int), out_w - 1)
+        cell_y = np.minimum((np.arange(H) * map_stride / work_per_sat // stride_px).astype(int), out_h - 1)
+        starts_x, starts_y = np.searchsorted(cell_x, np.arange(out_w)), np.searchsorted(cell_y, np.arange(out_h))
+        self.keep_x, self.keep_y = np.flatnonzero(starts_x < W), np.flatnonzero(starts_y < H)
+        self.starts_x, self.starts_y = starts_x[self.keep_x], starts_y[self.keep_y]
+
+    def __call__(self, scores: np.ndarray) -> np.ndarray:
+        """(..., H, W) -> (..., h, w) float32."""
+        out = np.full(scores.shape[:-2] + self.out_shape, -np.inf, np.float32)
+        cols = np.maximum.reduceat(scores, self.starts_x, axis=-1)
+        both = np.maximum.reduceat(cols, self.starts_y, axis=-2)
+        out[..., self.keep_y[:, None], self.keep_x[None, :]] = both
+        return out
+
+
+def pooled_heatmap(maps, work_per_sat: float, sat_shape, stride_px: int) -> np.ndarray:
+    """(S, R, ceil(H/stride), ceil(W/stride)) float32 heatmap of ``maps`` (kept whole, or
+    the one a reduced search pooled as it ran)."""
+    if isinstance(maps, ScoreMaps):
+        return Pooler(maps.shape[2:], maps.stride, work_per_sat, sat_shape, stride_px)(maps.scores)
+    return maps.heat

@@ -108,16 +108,19 @@ def write_cameras_csv(table: pd.DataFrame, path) -> None:
         table.to_csv(tmp, index=False, float_format="%.9f")
 
 
-def cameras_geojson(table: pd.DataFrame) -> dict:
-    """A FeatureCollection of Points ([lon, lat] order, as GeoJSON wants), properties image and alt."""
-    return {"type": "FeatureCollection",
+def cameras_geojson(table: pd.DataFrame, scene: dict | None = None) -> dict:
+    """A FeatureCollection of Points ([lon, lat] order, as GeoJSON wants), properties image
+    and alt, and ``scene`` (the verdict and confidence) on the collection and on every point,
+    so a point copied out of the file still says how far to trust it."""
+    scene = scene or {}
+    return {"type": "FeatureCollection", **({"properties": scene} if scene else {}),
             "features": [{"type": "Feature",
                           "geometry": {"type": "Point",
                                        "coordinates": [round(float(r.lon), 9), round(float(r.lat), 9)]},
-                          "properties": {"image": str(r.image), "alt": round(float(r.alt), 3)}}
+                          "properties": {"image": str(r.image), "alt": round(float(r.alt), 3), **scene}}
                          for r in table.itertuples(index=False)]}
 
 
-def write_cameras_geojson(table: pd.DataFrame, path) -> None:
+def write_cameras_geojson(table: pd.DataFrame, path, scene: dict | None = None) -> None:
     with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(cameras_geojson(table), indent=1) + "\n")
+        tmp.write_text(json.dumps(cameras_geojson(table, scene), indent=1) + "\n")

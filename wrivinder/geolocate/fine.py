@@ -7,7 +7,9 @@ cross-modal score says how well the two agree over the covered pixels. A candida
 *correction* of the DTM placement, a similarity in zenith pixels about the render's
 centre: shift (tx, ty), turn, log-scale.
 
-The score is ``chroma_weight`` x chroma NCC + the rest x local NCC; what is maximised (and
+The score is ``chroma_weight`` x chroma NCC + the rest x local NCC (with ``chroma_adaptive``
+the weight is scaled by the colour the render holds: a grey car park has no chroma to
+align); what is maximised (and
 the guard every backend answers to) is the score less a Gaussian prior on the log-scale
 around the metric stage's footprint scale (``scale_prior_sigma``), which the score alone
 determines worst:
@@ -41,6 +43,7 @@ import cv2
 import numpy as np
 from scipy.optimize import minimize
 
+from ..colour import chroma_share
 from ..placement import Placement, fit_similarity_2d, wrap_degrees
 from .matcher import KeypointMatcher
 from .settings import FINE_BACKENDS, FineSettings
@@ -159,7 +162,8 @@ class ZenithSide:
         fill = rgb[covered > 0].mean(0) if covered.any() else np.zeros(3, np.float32)
         rgb = np.where(covered[..., None] > 0, rgb, fill).astype(np.float32)
         rgb = _blur(rgb, sigma)
-        return cls(rgb, mask, float(factor), (w0, h0), float(sigma), window, chroma(rgb), settings.chroma_weight,
+        chroma_weight = settings.chroma_weight * (chroma_share(zenith_rgba) if settings.chroma_adaptive else 1.0)
+        return cls(rgb, mask, float(factor), (w0, h0), float(sigma), window, chroma(rgb), chroma_weight,
                    footprint_scale, settings.scale_prior_sigma, settings.scale_prior_weight)
 
 

@@ -28,6 +28,7 @@ class FineSettings:
     blur_sat_px: float = 0.75  # Gaussian blur of both images, in satellite pixels
     window_sat_px: float = 7.5  # local-NCC window, in satellite pixels
     chroma_weight: float = 0.7  # score = this x chroma NCC + the rest x local NCC
+    chroma_adaptive: bool = True  # chroma_weight x the render's colour share (wrivinder.colour)
     coarse_step_frac: float = 0.33  # coarse search step, fraction of the window
     coarse_rotations: int = 5  # turns tried in the coarse search, evenly inside +-max_rotation_deg
     starts: int = 4  # best coarse candidates refined by Nelder-Mead
@@ -37,8 +38,21 @@ class FineSettings:
 
 
 @dataclass(frozen=True)
+class VerdictSettings:
+    """How the placement search's candidates are verified and the result judged (verify.py)."""
+
+    candidates_per_source: int = 3  # best peaks of each render refined by fine alignment
+    agree_m: float = 5.0  # two placements closer than this (and agree_deg) are the same place
+    agree_deg: float = 10.0
+    margin_full: float = 0.05  # objective lead over the next distinct candidate that counts as clear
+    edge_factor: float = 0.5  # confidence x this when the best wants a scale at the searched range's edge
+    min_confidence: float = 0.6  # below this the verdict is ambiguous (renders that disagree stay below)
+
+
+@dataclass(frozen=True)
 class GeolocateSettings:
     fine: FineSettings = field(default_factory=FineSettings)
+    verdict: VerdictSettings = field(default_factory=VerdictSettings)
     grid_step_px: float = 4.0  # zenith-pixel spacing of the ground correspondences
     max_correspondences: int = 4000  # per kind (ground grid, SfM points), thinned at random (seeded)
     use_sfm_points: bool = True  # add SfM ground-band points, via their nearest rendered splat

@@ -1,8 +1,9 @@
-"""The geolocate stage: refine the DTM placement on the satellite, tie the model to the
-world through the placed render, and put every registered camera in WGS84.
+"""The geolocate stage: verify and refine the placement search's candidates on the
+satellite, judge how far to trust the one kept, tie the model to the world through its
+render, and put every registered camera in WGS84.
 
-dtm.json + zenith.png/json + footprint.json + sparse/ + splat.ply + satellite.tif
-  -> cameras_gps.csv, cameras.geojson, geolocate.json
+dtm.json + zenith.png + zenith_ortho.png + zenith.json + footprint.json + sparse/ + splat.ply
++ satellite.tif -> cameras_gps.csv, cameras.geojson, geolocate.json
 """
 
 import logging
@@ -15,7 +16,6 @@ import numpy as np
 from ..errors import InputError, StageError
 from ..io import read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
-from ..placement import Placement
 from ..scene import load_satellite
 from ..splat.ply import read_ply
 from ..splat.views import load_reconstruction, sparse_points
@@ -26,42 +26,55 @@ from .cameras import (cameras_to_wgs84, fit_model_to_world, residual_stats, writ
                       write_cameras_geojson)
 from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
                          sfm_correspondences)
-from .fine import refine_placement
+from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
+from .verify import candidates_from_dtm, judge, refine_candidates
 
 log = logging.getLogger(__name__)
 
 
-def read_placement(dtm_json) -> Placement:
+def read_dtm(dtm_json, zenith_size) -> dict:
     path = Path(dtm_json)
     try:
-        best = read_json(path)["best"]
-        return Placement.from_dict(best)
+        dtm = read_json(path)
+        dtm["best"]["centre_px"]
     except FileNotFoundError as err:
         raise InputError(path, "dtm.json not found; run the dtm stage first") from err
     except (KeyError, TypeError, ValueError) as err:
         raise InputError(path, f"no usable 'best' placement (centre_px, rotation_deg, scale, zenith_size): "
                                f"{err}") from err
+    if tuple(dtm["best"].get("zenith_size", ())) != tuple(zenith_size):
+        raise InputError(path, f"placement is for a render of {dtm['best'].get('zenith_size')} px but zenith.json's "
+                               f"is {zenith_size[0]}x{zenith_size[1]}; rerun the dtm stage")
+    return dtm
 
 
-def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
+def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
                   cameras_csv, cameras_geojson, report_json, settings: GeolocateSettings) -> dict:
+    """``renders``: source name -> RGBA PNG in the zenith frame (``splat``: zenith.png,
+    ``ortho``: zenith_ortho.png), the renders the placement search ran on."""
     t0 = time.perf_counter()
     zenith_report = read_json(zenith_json)
     frame = ZenithFrame.from_dict(zenith_report["zenith"])
     up_model = np.asarray(frame.rotation[2], float)
-    dtm = read_placement(dtm_json)
-    if tuple(dtm.zenith_size) != (frame.width, frame.height):
-        raise InputError(dtm_json, f"placement is for a {dtm.zenith_size[0]}x{dtm.zenith_size[1]} render but "
-                                   f"zenith.json's is {frame.width}x{frame.height}; rerun the dtm stage")
-    rgba = read_rgba_png(zenith_png, (frame.width, frame.height))
+    dtm = read_dtm(dtm_json, (frame.width, frame.height))
+    candidates = candidates_from_dtm(dtm, settings.verdict.candidates_per_source)
+    images = {name: read_rgba_png(renders[name], (frame.width, frame.height))
+              for name in {c.source for c in candidates}}
     sat = load_satellite(satellite)
-    gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*dtm.centre_px)))
+    best = candidates[0].search
+    gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*best.centre_px)))
 
     footprint = read_json(footprint_json) if footprint_json and Path(footprint_json).is_file() else {}
-    footprint_scale = sat_per_zenith_px(footprint, rgba.shape[1::-1], footprint_json) if "W_px" in footprint else None
-    fine = refine_placement(rgba, sat.rgb, dtm, settings.fine, gsd, footprint_scale)
-    placement = fine.placement
+    footprint_scale = sat_per_zenith_px(footprint, (frame.width, frame.height), footprint_json) \
+        if "W_px" in footprint else None
+    matcher = KeypointMatcher(settings.fine.learned_weights) \
+        if settings.fine.backend == "learned" and settings.fine.learned_weights else None
+    ranked = refine_candidates(candidates, images, sat.rgb, settings.fine, gsd, footprint_scale, matcher)
+    scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
+    verdict = judge(ranked, gsd, scale_range, settings.verdict)
+    chosen = next(c for c in ranked if c.as_dict() == verdict["chosen"])
+    fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
 
     alpha = rgba[..., 3].astype(np.float32) / 255
     world = placement_frame(placement, sat.grid, settings.ground_altitude_m)
@@ -77,7 +90,8 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
                                          settings.nearest_splat_px, settings.max_correspondences, settings.seed))
     corr = Correspondences.join(*parts)
     if corr.count("ground") < 3:
-        raise StageError(f"{zenith_png}: only {corr.count('ground')} covered render pixels; cannot tie the model "
+        raise StageError(f"{renders[chosen.source]}: only {corr.count('ground')} covered render pixels; cannot tie "
+                         f"the model "
                          f"to the satellite")
     mpu = metres_per_model_unit(placement, sat.grid, frame)
     fit = fit_model_to_world(corr, world, up_model, mpu, settings.ransac_max_error_m, settings.max_up_error_deg,
@@ -90,9 +104,14 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
     for kind in ("ground", "sfm"):
         residuals[f"{kind}_inliers"] = residual_stats(fit.residuals_m[fit.inliers & (corr.kind == kind)])
     report = {
+        "version": 2,
+        "verdict": verdict["verdict"],
+        "confidence": verdict["confidence"],
+        "placement_check": verdict,
+        "source": chosen.source,
         "fine_alignment": fine.as_dict(),
         "placement": placement.as_dict(),
-        "placement_dtm": dtm.as_dict(),
+        "placement_dtm": chosen.search.as_dict(),
         "satellite_gsd_m": gsd,
         "correspondences": {"total": len(corr), "ground": corr.count("ground"), "sfm": corr.count("sfm"),
                             "inliers": int(fit.inliers.sum()),
@@ -115,10 +134,16 @@ def run_geolocate(dtm_json, zenith_png, zenith_json, footprint_json, sparse_dir,
         "seconds": time.perf_counter() - t0,
     }
     write_cameras_csv(table, cameras_csv)
-    write_cameras_geojson(table, cameras_geojson)
+    write_cameras_geojson(table, cameras_geojson, {"verdict": verdict["verdict"], "confidence": verdict["confidence"]})
     write_json(report_json, report)
     log.info("geolocate: fine %s (%s), %d correspondences (%d ground, %d sfm), %d inliers, median residual %.3f m, "
              "%d cameras, %.1f s", fine.backend, "accepted" if fine.accepted else "DTM kept", len(corr),
              corr.count("ground"), corr.count("sfm"), fit.inliers.sum(), residuals["inliers"].get("median_m", np.nan),
              len(table), report["seconds"])
+    if verdict["verdict"] == "placed":
+        log.info("geolocate: PLACED from the %s render, confidence %.2f", chosen.source, verdict["confidence"])
+    else:
+        log.warning("geolocate: AMBIGUOUS placement (confidence %.2f < %.2f): the cameras written are a best guess "
+                    "that may be far off. %s", verdict["confidence"], settings.verdict.min_confidence,
+                    "; ".join(verdict["doubts"]))
     return report

@@ -4,6 +4,7 @@ between zenith pixels and the model frame (and back)."""
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 
 @dataclass
@@ -67,3 +68,16 @@ def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, radiu
     radius = float(np.percentile(np.linalg.norm(rel, axis=1), radius_pct)) * margin
     size = int(np.ceil(2 * radius / units_per_pixel))
     return ZenithFrame(np.stack([x, y, up]), centroid, units_per_pixel, size, size)
+
+
+def near_cameras(points, centres, up, radius: float) -> np.ndarray:
+    """(N,) bool: points within ``radius`` (model units, in plan) of the nearest camera. Far
+    facades and ground seen down a street would otherwise stretch the frame far past where
+    the photos see the ground well."""
+    up = up / np.linalg.norm(up)
+
+    def plan(x):
+        return x - np.outer(x @ up, up)
+
+    dist, _ = cKDTree(plan(np.asarray(centres, float))).query(plan(np.asarray(points, float)))
+    return dist < radius

@@ -20,6 +20,7 @@ class ZenithSettings:
     default_pixel_m: float = 0.1  # when the scene has no satellite tile
     ground_band_frac: float = 0.35  # render Gaussians within this x camera height of the ground
     max_pixels: int = 4096
+    frame_radius_heights: float = 20.0  # frame over ground points within this x camera height of a camera
     seed: int = 0
     segmentation: SegmentationSettings = SegmentationSettings()
 

@@ -17,7 +17,7 @@ from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
 from ..splat.views import camera_poses, load_reconstruction, sparse_points
-from .frame import make_frame
+from .frame import make_frame, near_cameras
 from .png import write_rgba_png
 from .segment import segment_ground
 from .settings import ZenithSettings
@@ -63,13 +63,13 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
     pixel_m = settings.default_pixel_m
     if satellite is not None and Path(satellite).is_file():
         pixel_m = settings.pixel_gsd_fraction * float(np.mean(load_satellite(satellite).grid.ground_sampling_distance_m()))
-    frame = make_frame(vertical.up, vertical.ground_offset, xyz[vertical.ground_mask], centres,
-                       pixel_m / provisional.metres_per_unit)
+    cam_height = float(np.median(vertical.camera_heights))
+    ground = xyz[vertical.ground_mask]
+    ground = ground[near_cameras(ground, centres, vertical.up, settings.frame_radius_heights * cam_height)]
+    frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, pixel_m / provisional.metres_per_unit)
     if max(frame.width, frame.height) > settings.max_pixels:
         factor = max(frame.width, frame.height) / settings.max_pixels
-        frame = make_frame(vertical.up, vertical.ground_offset, xyz[vertical.ground_mask], centres,
-                           frame.units_per_pixel * factor)
-    cam_height = float(np.median(vertical.camera_heights))
+        frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, frame.units_per_pixel * factor)
     cloud = read_ply(splat_ply)
     height = frame.model_to_pixel(cloud.means)[:, 2]
     keep = np.abs(height) < settings.ground_band_frac * cam_height
@@ -91,7 +91,9 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
                            "candidates": vertical.candidates,
                            "why": "the candidate whose smallest/middle eigenvalue ratio is lower is better defined"},
               "ground_plane": {"normal_model": vertical.up, "offset_model": vertical.ground_offset,
-                               "points": int(vertical.ground_mask.sum()), "of_points": len(xyz)},
+                               "points": int(vertical.ground_mask.sum()), "of_points": len(xyz),
+                               "framed_points": len(ground),
+                               "framed_within_units": settings.frame_radius_heights * cam_height},
               "segmentation": segmentation,
               "zenith": frame.as_dict(), "camera_height_median_units": cam_height,
               "camera_heights_units": vertical.camera_heights,

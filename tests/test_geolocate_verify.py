@@ -1,0 +1,60 @@
+"""The verdict on a placement: renders that agree, a clear lead after refinement and a scale
+inside the searched range make it placed; anything else leaves it ambiguous."""
+
+from wrivinder.geolocate.fine import FineResult
+from wrivinder.geolocate.settings import VerdictSettings
+from wrivinder.geolocate.verify import Candidate, candidates_from_dtm, judge
+from wrivinder.placement import Placement
+
+GSD = 0.5
+SCALES = (0.8, 0.9, 1.0, 1.1, 1.2)
+
+
+def cand(source, rank, x, y, objective, factor=1.0, rotation=30.0):
+    p = Placement((x, y), rotation, 0.5, (100, 100))
+    fine = FineResult(p, p, "dense", "dense", False, "", {"objective": objective}, None, None, {}, 0.0)
+    return Candidate(source, rank, p, objective, factor, fine)
+
+
+def ranked(*cands):
+    return sorted(cands, key=lambda c: c.objective, reverse=True)
+
+
+def test_agreeing_renders_with_a_clear_lead_are_placed():
+    out = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
+                       cand("splat", 0, 102, 101, 0.50), cand("splat", 1, 50, 300, 0.45)), GSD, SCALES,
+                VerdictSettings())
+    assert out["verdict"] == "placed" and out["confidence"] == 1.0
+    assert out["chosen"]["source"] == "ortho" and out["evidence"]["sources_agree"] is True
+
+
+def test_agreement_beats_a_higher_objective_only_one_render_has():
+    out = judge(ranked(cand("ortho", 0, 400, 400, 0.70), cand("ortho", 1, 100, 100, 0.65),
+                       cand("splat", 0, 101, 100, 0.50)), GSD, SCALES, VerdictSettings())
+    # the splat render's best agrees with nothing the mosaic ranks first: sources disagree
+    assert out["evidence"]["sources_agree"] is False and out["verdict"] == "ambiguous"
+
+
+def test_disagreement_edge_scale_and_thin_margin_are_each_doubted():
+    s = VerdictSettings()
+    apart = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
+                         cand("splat", 0, 250, 250, 0.50)), GSD, SCALES, s)
+    assert apart["verdict"] == "ambiguous" and apart["evidence"]["sources_agree"] is False
+    edge = judge(ranked(cand("ortho", 0, 100, 100, 0.60, factor=0.8), cand("ortho", 1, 300, 100, 0.59),
+                        cand("splat", 0, 101, 100, 0.50)), GSD, SCALES, s)
+    assert edge["evidence"]["scale_at_range_edge"] and edge["verdict"] == "ambiguous"
+    assert edge["confidence"] < 0.5 * 1.0 + 1e-9
+    alone = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.49)), GSD, SCALES, s)
+    assert alone["evidence"]["sources_agree"] is None and alone["verdict"] == "ambiguous"
+    clear = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.40)), GSD, SCALES, s)
+    assert clear["verdict"] == "placed"
+
+
+def test_candidates_come_from_every_render_of_dtm_json():
+    peak = {**Placement((10, 10), 0, 0.5, (100, 100)).as_dict(), "score": 0.4, "scale_factor": 0.9}
+    dtm = {"best": peak, "sources": {"ortho": {"best": peak, "peaks": [peak, peak, peak]},
+                                     "splat": {"best": peak, "peaks": []}}}
+    got = candidates_from_dtm(dtm, 3)
+    assert [(c.source, c.rank) for c in got] == [("ortho", 0), ("ortho", 1), ("ortho", 2), ("splat", 0)]
+    assert got[0].scale_factor == 0.9
+    assert [c.source for c in candidates_from_dtm({"best": peak, "peaks": [peak]}, 3)] == ["splat", "splat"]

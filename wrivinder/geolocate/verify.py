@@ -1,0 +1,107 @@
+"""Which placement to trust, and how much.
+
+The placement search's best peaks of every render (the photos' ground mosaic and the
+splat render) are each refined by fine alignment, and compared by the objective they
+reach there. A right placement tends to (1) be found by both renders, which share the
+geometry but not the pixels, (2) stand clear of the next distinct candidate of its own
+render after refinement, and (3) sit inside the searched scale range: a best peak at the
+edge of the range means the search wanted a scale it was not allowed, the mark of a
+match to the wrong place. The search's own peak-to-second ratio cannot tell by itself
+(wrong walks and right entrances score alike), so the verdict rests on these three."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..placement import Placement, placement_error
+from .fine import FineResult, refine_placement
+from .settings import FineSettings, VerdictSettings
+
+
+@dataclass
+class Candidate:
+    source: str  # the render it was found in and is refined on
+    rank: int  # among that render's peaks (0: the search's best)
+    search: Placement
+    search_score: float
+    scale_factor: float  # x the footprint's scale
+    fine: FineResult | None = None
+
+    @property
+    def placement(self) -> Placement:
+        return self.search if self.fine is None else self.fine.placement
+
+    @property
+    def objective(self) -> float:
+        if self.fine is None:
+            return float("-inf")
+        score = self.fine.score_after if self.fine.accepted else self.fine.score_before
+        value = (score or {}).get("objective")
+        return float("-inf") if value is None or not np.isfinite(value) else float(value)
+
+    def as_dict(self) -> dict:
+        return {"source": self.source, "rank": self.rank, "search_score": self.search_score,
+                "scale_factor": self.scale_factor, "objective": self.objective,
+                "refined": bool(self.fine is not None and self.fine.accepted),
+                "placement": self.placement.as_dict()}
+
+
+def candidates_from_dtm(dtm: dict, per_source: int) -> list[Candidate]:
+    """The best ``per_source`` peaks of every render the search ran on (dtm.json v2), or of
+    the one render of an older dtm.json."""
+    sources = dtm.get("sources") or {dtm.get("source", "splat"): dtm}
+    out = []
+    for name, found in sources.items():
+        for rank, peak in enumerate([found["best"], *found.get("peaks", [])][:per_source]):
+            out.append(Candidate(name, rank, Placement.from_dict(peak), float(peak["score"]),
+                                 float(peak.get("scale_factor", 1.0))))
+    return out
+
+
+def refine_candidates(candidates, renders: dict, sat_rgb, settings: FineSettings, metres_per_sat_px: float,
+                      footprint_scale, matcher=None) -> list[Candidate]:
+    """Each candidate refined on its own render (in place); returned best objective first."""
+    for c in candidates:
+        c.fine = refine_placement(renders[c.source], sat_rgb, c.search, settings, metres_per_sat_px,
+                                  footprint_scale, matcher)
+    return sorted(candidates, key=lambda c: c.objective, reverse=True)
+
+
+def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSettings) -> bool:
+    error = placement_error(a.placement, b.placement, gsd)
+    return error["centre_error_m"] <= settings.agree_m and error["rotation_error_deg"] <= settings.agree_deg
+
+
+def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings) -> dict:
+    """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
+    evidence and a confidence in [0, 1]."""
+    best_of = {}
+    for c in ranked:
+        best_of.setdefault(c.source, c)
+    # a placement two renders agree on beats a higher objective that only one of them has
+    agreed = [c for c in best_of.values() if any(_same_place(c, o, gsd, settings)
+                                                  for o in best_of.values() if o.source != c.source)]
+    chosen = max(agreed or best_of.values(), key=lambda c: c.objective)
+    rivals = [c for c in ranked if c.source == chosen.source and not _same_place(c, chosen, gsd, settings)]
+    margin = chosen.objective - rivals[0].objective if rivals else float("inf")
+    lo, hi = min(scale_range), max(scale_range)
+    at_edge = len(scale_range) > 1 and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
+    evidence = {"sources_agree": bool(agreed) if len(best_of) > 1 else None,
+                "margin": float(margin), "margin_full": settings.margin_full,
+                "scale_at_range_edge": bool(at_edge)}
+    terms = [min(1.0, max(0.0, margin / settings.margin_full))]
+    if evidence["sources_agree"] is not None:
+        terms.append(1.0 if agreed else 0.0)
+    confidence = float(np.mean(terms)) * (settings.edge_factor if at_edge else 1.0)
+    reasons = []
+    if evidence["sources_agree"] is False:
+        reasons.append("the ground mosaic and the splat render put the scene in different places")
+    if at_edge:
+        reasons.append(f"the best match wants a scale at the edge of the searched range (x{chosen.scale_factor:.2f})")
+    if margin < settings.margin_full:
+        reasons.append(f"the next distinct candidate scores within {margin:.3f} of the best after refinement")
+    verdict = "placed" if confidence >= settings.min_confidence else "ambiguous"
+    return {"verdict": verdict, "confidence": confidence, "min_confidence": settings.min_confidence,
+            "chosen": chosen.as_dict(), "evidence": evidence, "doubts": reasons,
+            "source_bests": {n: c.as_dict() for n, c in best_of.items()},
+            "candidates": [c.as_dict() for c in ranked]}
