@@ -11,7 +11,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-# What the tiny scene reaches (tile 60 m, 12 photos, 1000 splat steps): 0.76 m mean; its
+# What the tiny scene reaches (tile 60 m, 12 photos, 1000 splat steps): 0.76 m mean, placed
+# (the ground mosaic and the splat render agree within 1 m, confidence 1.0); its
 # runner-up placement is the render turned 180 degrees, 9 m away; a broken chain (mirrored,
 # unscaled, off the tile) lands 20-60 m away. 400 splat steps render it too poorly to place.
 MEAN_ERROR_BOUND_M = 3.0
@@ -37,5 +38,8 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert gps[0] == "image,lat,lon,alt" and len(gps) == 13
     features = json.loads((results / "cameras.geojson").read_text())["features"]
     assert len(features) == 12 and features[0]["geometry"]["type"] == "Point"
-    assert json.loads((results / "dtm.json").read_text())["backend"] == "ncc"
+    assert features[0]["properties"]["verdict"] == metrics["verdict"] == "placed"
+    dtm = json.loads((results / "dtm.json").read_text())
+    assert dtm["backend"] == "ncc_auto" and set(dtm["sources"]) == {"ortho", "splat"}
+    assert (results / "zenith_ortho.png").stat().st_size > 1_000
     assert (results / "overlay.png").stat().st_size > 10_000
