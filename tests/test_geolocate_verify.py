@@ -21,7 +21,7 @@ def ranked(*cands):
 
 
 def test_agreeing_renders_with_a_clear_lead_are_placed():
-    out = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
+    _, out = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
                        cand("splat", 0, 102, 101, 0.50), cand("splat", 1, 50, 300, 0.45)), GSD, SCALES,
                 VerdictSettings())
     assert out["verdict"] == "placed" and out["confidence"] == 1.0
@@ -29,7 +29,7 @@ def test_agreeing_renders_with_a_clear_lead_are_placed():
 
 
 def test_agreement_beats_a_higher_objective_only_one_render_has():
-    out = judge(ranked(cand("ortho", 0, 400, 400, 0.70), cand("ortho", 1, 100, 100, 0.65),
+    _, out = judge(ranked(cand("ortho", 0, 400, 400, 0.70), cand("ortho", 1, 100, 100, 0.65),
                        cand("splat", 0, 101, 100, 0.50)), GSD, SCALES, VerdictSettings())
     # the splat render's best agrees with nothing the mosaic ranks first: sources disagree
     assert out["evidence"]["sources_agree"] is False and out["verdict"] == "ambiguous"
@@ -37,16 +37,16 @@ def test_agreement_beats_a_higher_objective_only_one_render_has():
 
 def test_disagreement_edge_scale_and_thin_margin_are_each_doubted():
     s = VerdictSettings()
-    apart = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
+    _, apart = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
                          cand("splat", 0, 250, 250, 0.50)), GSD, SCALES, s)
     assert apart["verdict"] == "ambiguous" and apart["evidence"]["sources_agree"] is False
-    edge = judge(ranked(cand("ortho", 0, 100, 100, 0.60, factor=0.8), cand("ortho", 1, 300, 100, 0.59),
+    _, edge = judge(ranked(cand("ortho", 0, 100, 100, 0.60, factor=0.8), cand("ortho", 1, 300, 100, 0.59),
                         cand("splat", 0, 101, 100, 0.50)), GSD, SCALES, s)
     assert edge["evidence"]["scale_at_range_edge"] and edge["verdict"] == "ambiguous"
     assert edge["confidence"] < 0.5 * 1.0 + 1e-9
-    alone = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.49)), GSD, SCALES, s)
+    _, alone = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.49)), GSD, SCALES, s)
     assert alone["evidence"]["sources_agree"] is None and alone["verdict"] == "ambiguous"
-    clear = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.40)), GSD, SCALES, s)
+    _, clear = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.40)), GSD, SCALES, s)
     assert clear["verdict"] == "placed"
 
 

@@ -72,7 +72,7 @@ def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSetting
     return error["centre_error_m"] <= settings.agree_m and error["rotation_error_deg"] <= settings.agree_deg
 
 
-def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings) -> dict:
+def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings) -> tuple[Candidate, dict]:
     """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
     evidence and a confidence in [0, 1]."""
     best_of = {}
@@ -101,7 +101,7 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     if margin < settings.margin_full:
         reasons.append(f"the next distinct candidate scores within {margin:.3f} of the best after refinement")
     verdict = "placed" if confidence >= settings.min_confidence else "ambiguous"
-    return {"verdict": verdict, "confidence": confidence, "min_confidence": settings.min_confidence,
+    return chosen, {"verdict": verdict, "confidence": confidence, "min_confidence": settings.min_confidence,
             "chosen": chosen.as_dict(), "evidence": evidence, "doubts": reasons,
             "source_bests": {n: c.as_dict() for n, c in best_of.items()},
             "candidates": [c.as_dict() for c in ranked]}
