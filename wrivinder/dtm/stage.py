@@ -121,12 +121,13 @@ def run_dtm(renders: dict, footprint_json, satellite, heatmap_npy, heatmap_png, 
     t0 = time.perf_counter()
     sat = load_satellite(satellite)
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
+    footprint = read_json(footprint_json)
     results, skipped = {}, {}
     for name in settings.sources:
         if name not in renders:
             continue
         rgba = read_rgba_png(renders[name])
-        sat_per_zen = sat_per_zenith_px(read_json(footprint_json), (rgba.shape[1], rgba.shape[0]), footprint_json)
+        sat_per_zen = sat_per_zenith_px(footprint, (rgba.shape[1], rgba.shape[0]), footprint_json)
         why = unusable_reason(rgba, sat_per_zen, sat.rgb.shape[:2])
         if why:
             skipped[name] = why

@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import InputError, StageError
 from ..io import read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
+from ..placement import Placement
 from ..scene import load_satellite
 from ..splat.ply import read_ply
 from ..splat.views import load_reconstruction, sparse_points
@@ -37,15 +38,15 @@ def read_dtm(dtm_json, zenith_size) -> dict:
     path = Path(dtm_json)
     try:
         dtm = read_json(path)
-        dtm["best"]["centre_px"]
+        best = Placement.from_dict(dtm["best"])
     except FileNotFoundError as err:
         raise InputError(path, "dtm.json not found; run the dtm stage first") from err
     except (KeyError, TypeError, ValueError) as err:
         raise InputError(path, f"no usable 'best' placement (centre_px, rotation_deg, scale, zenith_size): "
                                f"{err}") from err
-    if tuple(dtm["best"].get("zenith_size", ())) != tuple(zenith_size):
-        raise InputError(path, f"placement is for a render of {dtm['best'].get('zenith_size')} px but zenith.json's "
-                               f"is {zenith_size[0]}x{zenith_size[1]}; rerun the dtm stage")
+    if tuple(best.zenith_size) != tuple(zenith_size):
+        raise InputError(path, f"placement is for a {best.zenith_size[0]}x{best.zenith_size[1]} render but "
+                               f"zenith.json's is {zenith_size[0]}x{zenith_size[1]}; rerun the dtm stage")
     return dtm
 
 
