@@ -21,6 +21,7 @@ sfm:
   camera_model: SIMPLE_RADIAL
   max_image_size: 1024
   max_num_features: 8192
+  affine_shape: true           # affine-adapted SIFT: slanted ground still matches across headings
   exhaustive_max_images: 160   # above this, VLAD retrieval (+ sequential) pairs
   retrieval_k: 20
   vlad_words: 64
@@ -29,6 +30,7 @@ sfm:
   init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
   abs_pose_min_num_inliers: 15
+  two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it)
   min_registered_fraction: 0.5 # a largest model with fewer photos is an error, not a silent bad model
 
 splat:

@@ -17,6 +17,7 @@ properties:
       camera_model: {enum: [SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV]}
       max_image_size: {type: integer, minimum: 64}
       max_num_features: {type: integer, minimum: 100}
+      affine_shape: {type: boolean}
       exhaustive_max_images: {type: integer, minimum: 2}
       retrieval_k: {type: integer, minimum: 1}
       vlad_words: {type: integer, minimum: 2}
@@ -25,6 +26,7 @@ properties:
       init_min_tri_angle: {type: number, exclusiveMinimum: 0}
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
+      two_view_tracks: {type: boolean}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
   splat:
     type: object

@@ -56,3 +56,15 @@ def test_other_pairing_and_mapper_paths(tiny_scene, tmp_path, overrides):
     assert report["images_registered"] >= 11 and report["mean_reprojection_error_px"] < 1.0
     if "exhaustive_max_images" in overrides:
         assert report["pair_selection"] == "vlad_top4+sequential3" and report["pairs"] < 66
+
+
+def test_two_view_tracks_are_triangulated_when_asked(tiny_scene, tmp_path):
+    """Points seen by two photos only are kept (sfm.two_view_tracks), COLMAP's default drops them."""
+    points = {}
+    for keep in (False, True):
+        out = tmp_path / str(keep)
+        run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(two_view_tracks=keep, threads=1))
+        rec = pycolmap.Reconstruction(out / "sparse")
+        points[keep] = [p.track.length() for p in rec.points3D.values()]
+    assert len(points[True]) > len(points[False])
+    assert sum(n == 2 for n in points[True]) > sum(n == 2 for n in points[False])

@@ -27,8 +27,11 @@ def camera_groups(images_dir, names) -> dict[tuple, list[str]]:
 
 
 def extract(database, images_dir, names, camera_model: str, max_image_size: int, max_num_features: int,
-            threads: int) -> list[dict]:
-    """Extract features into ``database``; return the cameras used (for sfm.json)."""
+            threads: int, affine_shape: bool) -> list[dict]:
+    """Extract features into ``database``; return the cameras used (for sfm.json).
+
+    ``affine_shape`` fits each keypoint's affine frame before its descriptor is taken, so
+    ground seen at a slant from two headings still matches (COLMAP's estimate_affine_shape)."""
     cameras = []
     for (make, model, width, height, focal, _), group in camera_groups(images_dir, names).items():
         reader = pycolmap.ImageReaderOptions()
@@ -41,6 +44,7 @@ def extract(database, images_dir, names, camera_model: str, max_image_size: int,
         extraction.max_image_size = max_image_size
         extraction.num_threads = threads
         extraction.sift.max_num_features = max_num_features
+        extraction.sift.estimate_affine_shape = affine_shape
         mode = pycolmap.CameraMode.SINGLE if focal is not None else pycolmap.CameraMode.PER_IMAGE
         pycolmap.extract_features(database, images_dir, image_names=group, camera_mode=mode,
                                   reader_options=reader, extraction_options=extraction,

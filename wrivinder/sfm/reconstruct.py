@@ -3,6 +3,7 @@
 import logging
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import cv2  # noqa: F401  (before pycolmap)
@@ -34,11 +35,14 @@ def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str
     return unique_pairs(pairs), method
 
 
-def match_pairs(database, pairs, pairs_file: Path, threads: int, exhaustive: bool):
-    """Match and verify ``pairs`` (all of them at once when ``exhaustive``) into ``database``."""
+def match_pairs(database, pairs, pairs_file: Path, threads: int, exhaustive: bool, seed: int):
+    """Match and verify ``pairs`` (all of them at once when ``exhaustive``) into ``database``.
+
+    Verification's RANSAC is seeded: unseeded, which weak pairs pass changes from run to run."""
     matching = pycolmap.FeatureMatchingOptions()
     matching.num_threads = threads
     verification = pycolmap.TwoViewGeometryOptions()
+    verification.ransac.random_seed = seed
     if exhaustive:
         pycolmap.match_exhaustive(database, matching_options=matching, verification_options=verification,
                                   device=pycolmap.Device.cpu)
@@ -68,6 +72,7 @@ def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
     options.mapper.init_max_forward_motion = settings.init_max_forward_motion
     options.mapper.abs_pose_min_num_inliers = settings.abs_pose_min_num_inliers
     options.triangulation.random_seed = settings.seed
+    options.triangulation.ignore_two_view_tracks = not settings.two_view_tracks
     return pycolmap.incremental_mapping(database, images_dir, out, options)
 
 
@@ -78,45 +83,63 @@ def model_summary(rec: pycolmap.Reconstruction) -> dict:
             "mean_reprojection_error_px": rec.compute_mean_reprojection_error()}
 
 
-def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
-    """Reconstruct; write the largest model to ``sparse_out`` and the report to ``report_out``."""
-    images_dir, sparse_out = Path(images_dir), Path(sparse_out)
+@dataclass
+class SfmRun:
+    """What one reconstruction found: every model (largest first) and how it got there."""
+    names: list[str]
+    models: list[pycolmap.Reconstruction]
+    cameras: list[dict]
+    pairs: int
+    pair_selection: str
+    verified_pairs: int
+    seconds: dict
+
+
+def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
+    """Features, pairs, matches and mapping in the scratch folder ``work``; raises when no model."""
+    images_dir, work = Path(images_dir), Path(work)
     pycolmap.set_random_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)
     names = check_images(images_dir, settings.min_images)
-    sparse_out.parent.mkdir(parents=True, exist_ok=True)
     seconds = {}
+    database = work / "database.db"
+    t = time.perf_counter()
+    cameras = extract(database, images_dir, names, settings.camera_model, settings.max_image_size,
+                      settings.max_num_features, settings.threads, settings.affine_shape)
+    seconds["features"] = time.perf_counter() - t
+    log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
+
+    t = time.perf_counter()
+    pairs, pair_method = select_pairs(names, database, settings, rng)
+    match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive", settings.seed)
+    db = pycolmap.Database.open(str(database))
+    verified = db.num_verified_image_pairs()
+    db.close()
+    seconds["matching"] = time.perf_counter() - t
+    log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
+
+    t = time.perf_counter()
+    models = sorted(map_models(database, images_dir, work, settings).values(), key=lambda m: -m.num_reg_images())
+    seconds["mapping"] = time.perf_counter() - t
+    if not models:
+        raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
+                         f"overlap among {len(names)} photos)")
+    log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
+             seconds["mapping"])
+    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, seconds)
+
+
+def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
+    """Reconstruct; write the largest model to ``sparse_out`` and the report to ``report_out``."""
+    images_dir, sparse_out = Path(images_dir), Path(sparse_out)
+    sparse_out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=".sfm-", dir=sparse_out.parent) as work_dir:
-        work = Path(work_dir)
-        database = work / "database.db"
-        t = time.perf_counter()
-        cameras = extract(database, images_dir, names, settings.camera_model, settings.max_image_size,
-                          settings.max_num_features, settings.threads)
-        seconds["features"] = time.perf_counter() - t
-        log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
-
-        t = time.perf_counter()
-        pairs, pair_method = select_pairs(names, database, settings, rng)
-        match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive")
-        db = pycolmap.Database.open(str(database))
-        verified = db.num_verified_image_pairs()
-        db.close()
-        seconds["matching"] = time.perf_counter() - t
-        log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
-
-        t = time.perf_counter()
-        models = map_models(database, images_dir, work, settings)
-        seconds["mapping"] = time.perf_counter() - t
-        if not models:
-            raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
-                             f"overlap among {len(names)} photos)")
-        sizes = {k: m.num_reg_images() for k, m in models.items()}
-        best = models[max(sizes, key=sizes.get)]
+        run = reconstruct(images_dir, Path(work_dir), settings)
+        best, names = run.models[0], run.names
         summary = model_summary(best)
         fraction = summary["images_registered"] / len(names)
-        log.info("mapping: %d model(s) %s; largest registers %d/%d, %d points, %.3f px in %.1f s", len(models),
-                 sorted(sizes.values(), reverse=True), summary["images_registered"], len(names), summary["points"],
-                 summary["mean_reprojection_error_px"], seconds["mapping"])
+        log.info("largest model registers %d/%d, %d points, %.3f px", summary["images_registered"], len(names),
+                 summary["points"], summary["mean_reprojection_error_px"])
         if fraction < settings.min_registered_fraction:
             raise StageError(f"{images_dir}: SfM registered only {summary['images_registered']} of {len(names)} photos "
                              f"({fraction:.0%}) in its largest model; sfm.min_registered_fraction is "
@@ -125,8 +148,8 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
             best.write(tmp)
     report = {"images_given": len(names), **summary, "registered_fraction": fraction,
               "unregistered": sorted(set(names) - {best.image(i).name for i in best.reg_image_ids()}),
-              "models_found": sorted(sizes.values(), reverse=True), "pairs": len(pairs), "pair_selection": pair_method,
-              "verified_pairs": verified, "cameras": cameras, "mapper": settings.mapper, "seconds": seconds,
-              "seconds_total": sum(seconds.values())}
+              "models_found": [m.num_reg_images() for m in run.models], "pairs": run.pairs,
+              "pair_selection": run.pair_selection, "verified_pairs": run.verified_pairs, "cameras": run.cameras,
+              "mapper": settings.mapper, "seconds": run.seconds, "seconds_total": sum(run.seconds.values())}
     write_json(report_out, report)
     return report

@@ -9,6 +9,9 @@ class SfmSettings:
     camera_model: str = "SIMPLE_RADIAL"
     max_image_size: int = 1024
     max_num_features: int = 8192
+    # Affine-adapted SIFT: on V2 (eye-level photos pitched at the ground) it halves the photos
+    # left with no verified neighbour, for ~10 % more extraction time (benchmarks/README.md).
+    affine_shape: bool = True
     exhaustive_max_images: int = 120
     retrieval_k: int = 20
     vlad_words: int = 64
@@ -19,6 +22,9 @@ class SfmSettings:
     init_min_tri_angle: float = 4.0
     init_max_forward_motion: float = 1.0
     abs_pose_min_num_inliers: int = 15
+    # Triangulate points seen by only two photos (COLMAP ignores them by default). Where most
+    # ground is seen twice (V2), they are what the next photo registers against.
+    two_view_tracks: bool = True
     min_registered_fraction: float = 0.5
     seed: int = 0
     threads: int = 2
