@@ -52,7 +52,7 @@ def features_database(images: Path, names, settings: SfmSettings, cache: Path) -
         with tempfile.TemporaryDirectory(dir=cache.parent) as tmp:
             db = Path(tmp) / "features.db"
             extract(db, images, names, settings.camera_model, settings.max_image_size, settings.max_num_features,
-                    settings.threads)
+                    settings.threads, settings.affine_shape)
             shutil.move(db, cache)
     return cache
 
@@ -73,14 +73,15 @@ def main():
     truth, source = scene_ground_truth(root)
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
-    features = features_database(images, names, settings, work / f"{args.scene}_features.db")
+    cache = work / f"{args.scene}_features{'_affine' if settings.affine_shape else ''}.db"
+    features = features_database(images, names, settings, cache)
     runs = []
     with tempfile.TemporaryDirectory(dir=work) as tmp:
         tmp = Path(tmp)
         database = tmp / "database.db"
         shutil.copy(features, database)
         pairs, method = select_pairs(names, database, settings, np.random.default_rng(settings.seed))
-        match_pairs(database, pairs, tmp / "pairs.txt", settings.threads, method == "exhaustive")
+        match_pairs(database, pairs, tmp / "pairs.txt", settings.threads, method == "exhaustive", settings.seed)
         for seed in range(args.runs):
             out = tmp / f"run{seed}"
             out.mkdir()

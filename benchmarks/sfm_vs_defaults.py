@@ -1,0 +1,117 @@
+"""Our SfM against plain pycolmap defaults on the same photos, in the same run.
+
+    .venv/bin/python benchmarks/sfm_vs_defaults.py V2 lund V1 [--only ours|defaults]
+
+Plain defaults: SIFT as pycolmap ships it, exhaustive matching, the incremental mapper with
+its default options. Ours: `wrivinder.sfm.reconstruct` with config.yaml's sfm settings.
+For each, every model the mapper kept: photos registered and World2Model p67 against the
+scene's ground truth, plus the seconds per step. One record per scene and side is appended
+to benchmarks/results/sfm_vs_defaults.jsonl with the machine.
+"""
+
+import argparse
+import datetime
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import cv2  # noqa: F401
+import numpy as np
+import pycolmap
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from sfm_benchmark import machine, scene_dir  # noqa: E402
+
+from wrivinder.config import sfm_settings  # noqa: E402
+from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
+from wrivinder.scene import check_images  # noqa: E402
+from wrivinder.sfm.reconstruct import reconstruct  # noqa: E402
+from wrivinder.sfm.settings import SfmSettings  # noqa: E402
+from wrivinder.world2model import camera_centres, world2model  # noqa: E402
+
+
+def plain_defaults(images_dir: Path, work: Path, threads: int) -> tuple[list, dict]:
+    """pycolmap's defaults end to end (threads set, nothing else)."""
+    database, seconds = work / "database.db", {}
+    names = check_images(images_dir, 3)
+    extraction = pycolmap.FeatureExtractionOptions()
+    extraction.num_threads = threads
+    t = time.perf_counter()
+    pycolmap.extract_features(database, images_dir, image_names=names, extraction_options=extraction,
+                              device=pycolmap.Device.cpu)
+    seconds["features"] = time.perf_counter() - t
+    matching = pycolmap.FeatureMatchingOptions()
+    matching.num_threads = threads
+    t = time.perf_counter()
+    pycolmap.match_exhaustive(database, matching_options=matching, device=pycolmap.Device.cpu)
+    seconds["matching"] = time.perf_counter() - t
+    options = pycolmap.IncrementalPipelineOptions()
+    options.num_threads = threads
+    (work / "models").mkdir()
+    t = time.perf_counter()
+    models = pycolmap.incremental_mapping(database, images_dir, work / "models", options)
+    seconds["mapping"] = time.perf_counter() - t
+    return sorted(models.values(), key=lambda m: -m.num_reg_images()), seconds
+
+
+def score_models(models, gt, images_given: int, min_images: int, max_error_m: float, seed: int) -> list[dict]:
+    """Photos and World2Model p67 (all residuals, not the 67 %-registered rule) per model."""
+    out = []
+    for model in models:
+        if model.num_reg_images() < min_images:
+            continue
+        row = {"images": model.num_reg_images()}
+        if gt is not None:
+            try:
+                w2m = world2model(camera_centres(model), gt, images_given, max_error_m, seed)
+                residuals = np.array(list(w2m.residuals_m.values()))
+                row.update(p67_m=float(np.percentile(residuals, 67)), max_m=float(residuals.max()),
+                           inliers=w2m.inliers)
+            except ValueError as err:  # too few photos with truth, or no similarity fits
+                row.update(p67_m=None, note=str(err))
+        out.append(row)
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenes", nargs="+")
+    parser.add_argument("--only", choices=["ours", "defaults"])
+    parser.add_argument("--threads", type=int, default=2)
+    args = parser.parse_args()
+    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    settings = SfmSettings(**{**sfm_settings(config), "threads": args.threads})
+    out = REPO / "benchmarks" / "results" / "sfm_vs_defaults.jsonl"
+    for scene in args.scenes:
+        root = scene_dir(config, scene)
+        gt, gt_source = scene_ground_truth(root)
+        images_given = len(check_images(root / "images", settings.min_images))
+        for side in ("ours", "defaults"):
+            if args.only not in (None, side):
+                continue
+            with tempfile.TemporaryDirectory(prefix="sfm-vs-defaults-") as work:
+                if side == "ours":
+                    run = reconstruct(root / "images", Path(work), settings)
+                    models, seconds = run.models, run.seconds
+                else:
+                    models, seconds = plain_defaults(root / "images", Path(work), args.threads)
+            scored = score_models(models, gt, images_given, settings.min_images,
+                                  config["world2model"]["ransac_max_error_m"], config["seed"])
+            record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "side": side,
+                      "machine": machine(), "command": f"python benchmarks/sfm_vs_defaults.py {scene} --only {side}",
+                      "images_given": images_given, "ground_truth": gt_source,
+                      "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
+                      "models": scored, "seconds": seconds, "seconds_total": sum(seconds.values())}
+            with out.open("a") as fh:
+                fh.write(json.dumps(record) + "\n")
+            print(json.dumps(record), flush=True)
+
+
+if __name__ == "__main__":
+    main()
