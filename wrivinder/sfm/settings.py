@@ -9,8 +9,8 @@ class SfmSettings:
     camera_model: str = "SIMPLE_RADIAL"
     max_image_size: int = 1024
     max_num_features: int = 8192
-    # Affine-adapted SIFT: on V2 (eye-level photos pitched at the ground) it halves the photos
-    # left with no verified neighbour, for ~10 % more extraction time (benchmarks/README.md).
+    # Affine-adapted SIFT: on V2 (eye-level photos pitched at the ground) photos with no verified
+    # neighbour 13 -> 3; extraction and matching take 25-90 % longer (benchmarks/README.md).
     affine_shape: bool = True
     exhaustive_max_images: int = 120
     retrieval_k: int = 20
