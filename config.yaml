@@ -31,7 +31,8 @@ sfm:
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
   abs_pose_min_num_inliers: 15
   two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it)
-  min_registered_fraction: 0.5 # a largest model with fewer photos is an error, not a silent bad model
+  min_registered_fraction: 0.5 # fewer photos in geolocated models is an error, not a silent bad result
+  min_model_images: 10         # smaller models than this are not geolocated (each costs a splat and a search)
 
 splat:
   iterations: 2500             # about 9 min for 80 photos on 2 cores
@@ -132,6 +133,9 @@ geolocate:
     margin_full: 0.05          # objective lead over the next distinct candidate that counts as clear
     edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge
     min_confidence: 0.6        # below this: ambiguous (two renders that disagree give at most 0.5)
+  merge:                       # a scene's SfM models geolocated on their own check each other
+    agree_m: 30.0              # models agree when the photos linking them are placed this close (median)
+    link_min_inliers: 100      # a pair verified across models links them with this many inliers
 
 scenes:
   # ---- MC-Sat scenes of the paper's Table 2 (data not shipped; put it under scenes_dir) ----

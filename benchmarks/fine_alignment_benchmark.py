@@ -120,11 +120,11 @@ class Scene:
         """run_geolocate from ``start``: its report and the cameras' errors."""
         t = self.tmp
         write_json(t / "dtm.json", {"best": start.as_dict()})
-        report = run_geolocate(t / "dtm.json", self.results / "zenith.png", self.results / "zenith.json",
+        report = run_geolocate(t / "dtm.json", {"splat": self.results / "zenith.png"}, self.results / "zenith.json",
                                self.results / "footprint.json", self.results / "sparse", self.results / "splat.ply",
-                               self.satellite, t / "cameras_gps.csv", t / "cameras.geojson", t / "geolocate.json",
+                               self.satellite, t / "cameras_model.csv", t / "geolocate.json",
                                settings)
-        return report, camera_error(t / "cameras_gps.csv", self.gt)
+        return report, camera_error(t / "cameras_model.csv", self.gt)
 
     def trial(self, start: Placement, on, off) -> dict:
         t0 = time.perf_counter()

@@ -7,17 +7,28 @@ from wrivinder import config as wcfg
 from wrivinder.errors import InputError
 
 
+# {scene} is a scene, or one of its SfM models beside the largest: results/<scene>/models/<k>/
+# holds that model's stages (splat to geolocate) under the same rules. Rules that are per
+# scene only (scene check, SfM, the merge, metrics, overlay) constrain it to SCENE.
+SCENE = "[A-Za-z0-9_.-]+"
+
+
 wildcard_constraints:
-    scene="[A-Za-z0-9_.-]+",
+    scene=f"{SCENE}(/models/[0-9]+)?",
 
 
 SYNTHETIC_SCENES = wcfg.synthetic_scene_names(config)
 
 
-def scene_root(scene):
+def scene_of(run):
+    """The scene a run folder belongs to: 'V2/models/1' -> 'V2'."""
+    return run.split("/models/")[0]
+
+
+def scene_root(run):
     """The scene's folder; a scene with no data on disk stops the DAG build here."""
     try:
-        return wcfg.require_scene_on_disk(config, scene, registry_base=Path(workflow.basedir))
+        return wcfg.require_scene_on_disk(config, scene_of(run), registry_base=Path(workflow.basedir))
     except InputError as err:
         raise WorkflowError(str(err)) from None
 
@@ -31,7 +42,7 @@ def scene_files(wildcards):
     root = scene_root(wildcards.scene)
     files = {"images": str(root / "images")}
     for key, name in (("satellite", "satellite.tif"), ("ground_truth", "cameras_gt.csv"), ("metadata", "scene.yaml")):
-        if wildcards.scene in SYNTHETIC_SCENES or (root / name).exists():
+        if scene_of(wildcards.scene) in SYNTHETIC_SCENES or (root / name).exists():
             files[key] = str(root / name)
     return files
 
@@ -49,6 +60,6 @@ def required_satellite(wildcards):
     files = scene_files(wildcards)
     if "satellite" not in files:
         root = scene_root(wildcards.scene)
-        raise WorkflowError(f"{root / 'satellite.tif'}: scene {wildcards.scene!r} has no satellite tile, "
+        raise WorkflowError(f"{root / 'satellite.tif'}: scene {scene_of(wildcards.scene)!r} has no satellite tile, "
                             "so its render cannot be placed (SfM, splats and World2Model still run)")
     return files["satellite"]

@@ -1,5 +1,6 @@
 # The placement search's candidates verified by fine alignment and judged (placed or ambiguous),
-# the model -> world similarity, and the cameras' GPS.
+# the model -> world similarity and the cameras' GPS, per SfM model; then every model's cameras
+# merged, each model's confidence checked against the others'.
 
 
 rule geolocate:
@@ -13,8 +14,7 @@ rule geolocate:
         splat="results/{scene}/splat.ply",
         satellite=required_satellite,
     output:
-        cameras="results/{scene}/cameras_gps.csv",
-        geojson="results/{scene}/cameras.geojson",
+        cameras="results/{scene}/cameras_model.csv",
         report="results/{scene}/geolocate.json",
     params:
         settings=wcfg.geolocate_settings(config),
@@ -30,3 +30,29 @@ rule geolocate:
         stage_benchmark("geolocate")
     script:
         "../workflow_scripts/geolocate.py"
+
+
+rule merge_models:
+    input:
+        sfm="results/{scene}/sfm.json",
+        geolocate=lambda w: [f"{run}/geolocate.json" for run in geolocated_runs(w)],
+        cameras=lambda w: [f"{run}/cameras_model.csv" for run in geolocated_runs(w)],
+    output:
+        cameras="results/{scene}/cameras_gps.csv",
+        geojson="results/{scene}/cameras.geojson",
+        report="results/{scene}/models.json",
+    wildcard_constraints:
+        scene=SCENE,
+    params:
+        settings=wcfg.merge_settings(config),
+    conda:
+        "../envs/wrivinder.yaml"
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    log:
+        stage_log("merge_models"),
+    benchmark:
+        stage_benchmark("merge_models")
+    script:
+        "../workflow_scripts/merge_models.py"

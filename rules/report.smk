@@ -9,7 +9,7 @@ def metrics_inputs(wildcards):
     inputs = {"sfm": f"results/{wildcards.scene}/sfm.json", "sparse": f"results/{wildcards.scene}/sparse"}
     if "satellite" in files:
         inputs["cameras_gps"] = f"results/{wildcards.scene}/cameras_gps.csv"
-        inputs["geolocate"] = f"results/{wildcards.scene}/geolocate.json"
+        inputs["models"] = f"results/{wildcards.scene}/models.json"
     if "ground_truth" in files:
         inputs["ground_truth"] = files["ground_truth"]
     return inputs
@@ -20,6 +20,8 @@ rule metrics:
         unpack(metrics_inputs),
     output:
         "results/{scene}/metrics.json",
+    wildcard_constraints:
+        scene=SCENE,
     params:
         root=lambda w: str(scene_root(w.scene)),
         benchmarks=lambda w: f"results/{w.scene}/benchmarks",
@@ -45,7 +47,7 @@ def overlay_inputs(wildcards):
                             f"overlay (its metrics.json carries World2Model only)")
     inputs = {"satellite": files["satellite"],
               "cameras_gps": f"results/{wildcards.scene}/cameras_gps.csv",
-              "geolocate": f"results/{wildcards.scene}/geolocate.json"}
+              "placement": f"results/{wildcards.scene}/models.json"}
     if "ground_truth" in files:
         inputs["ground_truth"] = files["ground_truth"]
     return inputs
@@ -57,6 +59,8 @@ rule overlay:
     output:
         report("results/{scene}/overlay.png", caption="../report/overlay.rst", category="Scenes",
                subcategory="{scene}", labels={"scene": "{scene}", "figure": "overlay"}),
+    wildcard_constraints:
+        scene=SCENE,
     params:
         root=lambda w: str(scene_root(w.scene)),
     conda:

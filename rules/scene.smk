@@ -6,6 +6,8 @@ rule scene_check:
         unpack(scene_files),
     output:
         "results/{scene}/scene.json",
+    wildcard_constraints:
+        scene=SCENE,
     params:
         min_images=config["sfm"]["min_images"],
         root=lambda w: str(scene_root(w.scene)),

@@ -28,6 +28,7 @@ properties:
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
       two_view_tracks: {type: boolean}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
+      min_model_images: {type: integer, minimum: 3}
   splat:
     type: object
     additionalProperties: false
@@ -196,6 +197,12 @@ properties:
           margin_full: {type: number, exclusiveMinimum: 0}
           edge_factor: {type: number, minimum: 0, maximum: 1}
           min_confidence: {type: number, minimum: 0, maximum: 1}
+      merge:
+        type: object
+        additionalProperties: false
+        properties:
+          agree_m: {type: number, exclusiveMinimum: 0}
+          link_min_inliers: {type: integer, minimum: 1}
   scenes:
     type: object
     propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}

@@ -111,9 +111,9 @@ def _run(d, dtm, backend, out):
     out.mkdir(exist_ok=True)
     settings = GeolocateSettings(fine=FineSettings(backend=backend), ground_altitude_m=GROUND_ALT)
     report = run_geolocate(dtm, {"splat": d / "zenith.png"}, d / "zenith.json", d / "footprint.json", d / "sparse",
-                           d / "splat.ply", d / "satellite.tif", out / "cameras_gps.csv", out / "cameras.geojson",
+                           d / "splat.ply", d / "satellite.tif", out / "cameras_model.csv",
                            out / "geolocate.json", settings)
-    return report, pd.read_csv(out / "cameras_gps.csv")
+    return report, pd.read_csv(out / "cameras_model.csv")
 
 
 def _errors(pred, truth):
@@ -152,8 +152,6 @@ def test_fine_alignment_recovers_the_cameras_from_an_offset_dtm(scene, tmp_path)
     assert {"lat0", "lon0", "alt0"} <= set(saved["similarity"]["local_frame"])
     assert saved["correspondences"]["inliers"] > 0.9 * saved["correspondences"]["total"]
     assert saved["residuals"]["inliers"]["median_m"] < 0.1
-    gj = read_json(tmp_path / "dense" / "cameras.geojson")
-    assert len(gj["features"]) == 8 and gj["features"][0]["geometry"]["coordinates"][0] == pytest.approx(LON, abs=1e-3)
 
 
 def test_bad_inputs_name_the_file(scene, tmp_path):

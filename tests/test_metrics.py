@@ -158,3 +158,30 @@ def test_world2model_nan_below_67_percent_registered(tmp_path):
     assert np.isnan(m["world2model"]["p67_m"]) and m["world2model"]["below_registration_rule"]
     assert m["summary"]["mean_m"] == pytest.approx(2.0, abs=1e-3)
     assert m["summary"]["centroid_m"] == pytest.approx(2.0, abs=1e-3)
+
+
+def test_cameras_of_several_models_are_scored_each_and_together(tmp_path):
+    names = [f"im{i:03d}.png" for i in range(8)]
+    truth = _cameras(np.column_stack([np.arange(8) * 5.0, np.zeros(8), np.full(8, 1.6)]), names=names)
+    root = _scene(tmp_path, names + ["left_out.png"], with_gt=truth)
+    res = _results(tmp_path, names[:5], np.random.default_rng(1).normal(size=(5, 3)), given=9)
+    models_bench = res / "models" / "1" / "benchmarks"
+    models_bench.mkdir(parents=True)
+    (models_bench / "geolocate.tsv").write_text("s\th:m:s\n20\t0:00:20\n")
+    predicted = pd.concat([_offset(truth.iloc[:5], (1.0, 0.0)).assign(model=0, verdict="placed", confidence=1.0),
+                           _offset(truth.iloc[5:], (0.0, 4.0)).assign(model=1, verdict="ambiguous", confidence=0.3)])
+    predicted.to_csv(res / "cameras_gps.csv", index=False)
+    coverage = {"images_given": 9, "cameras_written": 8, "cameras_placed": 5, "fraction_written": 8 / 9,
+                "fraction_placed": 5 / 9, "models_found": [5, 3, 1]}
+    write_json(res / "models.json", {"verdict": "placed", "confidence": 1.0, "source": "ortho", "coverage": coverage})
+    m = scene_metrics("split", res / "sfm.json", res / "sparse", root, cameras_gps=res / "cameras_gps.csv",
+                      ground_truth_csv=root / "cameras_gt.csv", models_json=res / "models.json",
+                      benchmark_dir=res / "benchmarks")
+    geo = m["geolocation"]
+    assert geo["evaluated"] == 8 and geo["mean_m"] == pytest.approx((5 * 1.0 + 3 * 4.0) / 8, abs=1e-3)
+    per_model = {e["model"]: e for e in geo["per_model"]}
+    assert per_model[0]["mean_m"] == pytest.approx(1.0, abs=1e-3)
+    assert per_model[1]["mean_m"] == pytest.approx(4.0, abs=1e-3)
+    assert per_model[1]["verdict"] == "ambiguous" and per_model[1]["cameras"] == 3
+    assert m["coverage"]["cameras_placed"] == 5 and m["summary"]["coverage"] == pytest.approx(8 / 9)
+    assert m["seconds"]["geolocate"] == pytest.approx(50.0)  # the second model's stages count in the run time

@@ -35,7 +35,12 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert metrics["world2model_m"] < 0.1
     assert metrics["mean_m"] < MEAN_ERROR_BOUND_M and metrics["p67_m"] < 1.5 * MEAN_ERROR_BOUND_M, metrics
     gps = (results / "cameras_gps.csv").read_text().splitlines()
-    assert gps[0] == "image,lat,lon,alt" and len(gps) == 13
+    assert gps[0] == "image,lat,lon,alt,model,verdict,confidence" and len(gps) == 13
+    assert {line.split(",")[4] for line in gps[1:]} == {"0"}
+    models = json.loads((results / "models.json").read_text())
+    assert models["coverage"]["cameras_written"] == 12 and models["coverage"]["fraction_written"] == 1.0
+    assert [m["model"] for m in models["models"]] == [0] and models["agreement"]["checks"] == []
+    assert not [p for p in (results / "submodels").iterdir() if p.is_dir()] and not (results / "models").exists()
     features = json.loads((results / "cameras.geojson").read_text())["features"]
     assert len(features) == 12 and features[0]["geometry"]["type"] == "Point"
     assert features[0]["properties"]["verdict"] == metrics["verdict"] == "placed"

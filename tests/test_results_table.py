@@ -124,7 +124,9 @@ def test_satellite_scene_metrics_needs_geolocation(tmp_path, config):
     plan = _run(["-n", "--cores", "1", "--", "all_scenes"], tmp_path, configfile)
     assert plan.returncode == 0, plan.stderr[-3000:]
     jobs = planned_jobs(plan.stdout)
-    assert jobs.get("geolocate") == 1 and jobs.get("metrics") == 1 and jobs.get("overlay") == 1
+    # SfM is a checkpoint: the per-model stages are planned once it has run, the merge now
+    assert jobs.get("sfm") == 1 and jobs.get("merge_models") == 1
+    assert jobs.get("metrics") == 1 and jobs.get("overlay") == 1
 
 
 def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, config):
@@ -156,7 +158,7 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
                                dtype="uint8", crs=grid.crs, transform=grid.transform) as ds:
                 ds.write(np.moveaxis(_satellite().rgb, -1, 0))
             _cameras(east_shift=2.0, n=10).to_csv(tmp_path / "results" / scene / "cameras_gps.csv", index=False)
-            write_json(tmp_path / "results" / scene / "geolocate.json", {"placement": PLACEMENT.as_dict()})
+            write_json(tmp_path / "results" / scene / "models.json", {"placement": PLACEMENT.as_dict()})
     scenes = {s: {"dataset_type": "Image Density", "source": "mine", "satellite_source": "x"}
               for s in ("with_sat", "no_sat")}
     configfile = _workdir(tmp_path, config, scenes)

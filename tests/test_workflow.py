@@ -1,7 +1,9 @@
 """The Snakemake workflow itself: DAG-time errors, the tiny scene through the job-submission
 path (cluster-generic with a local submit command), and a no-op rerun."""
 
+import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -59,3 +61,22 @@ def test_changing_a_splat_parameter_reruns_only_the_splat_stage(tmp_path):
                  "results/synth_tiny/splat.json"], tmp_path)
     assert plan.returncode == 0, plan.stderr[-2000:]
     assert planned_jobs(plan.stdout) == {"splat": 1}, plan.stdout[-2000:]
+
+
+@pytest.mark.workflow
+def test_every_geolocated_model_gets_its_own_stages_and_one_merge(tmp_path):
+    """A second SfM model (here the largest, copied: the tiny scene does not split) is run
+    through its own splat ... geolocate under models/1/, and both meet in one merge."""
+    done = _run(["--cores", "2", "results/synth_tiny/sfm.json"], tmp_path, timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    results = tmp_path / "results/synth_tiny"
+    shutil.copytree(results / "sparse", results / "submodels" / "1")
+    report = json.loads((results / "sfm.json").read_text())
+    report["models"].append({**report["models"][0], "model": 1})
+    (results / "sfm.json").write_text(json.dumps(report))
+    plan = _run(["-n", "--cores", "1", "results/synth_tiny/metrics.json"], tmp_path)
+    assert plan.returncode == 0, plan.stderr[-2000:]
+    jobs = planned_jobs(plan.stdout)
+    assert jobs.pop("submodel") == 1 and jobs.pop("merge_models") == 1 and jobs.pop("metrics") == 1
+    assert jobs == {stage: 2 for stage in ("splat", "ortho", "zenith", "metric", "dtm", "geolocate")}, jobs
+    assert "results/synth_tiny/models/1/geolocate.json" in plan.stdout

@@ -1,4 +1,4 @@
-"""Rule metrics: sfm.json + sparse/ (+ cameras_gps.csv, geolocate.json, ground truth) -> metrics.json."""
+"""Rule metrics: sfm.json + sparse/ (+ cameras_gps.csv, models.json, ground truth) -> metrics.json."""
 from wrivinder.logs import logging_to
 
 with logging_to(snakemake.log[0]):
@@ -7,6 +7,6 @@ with logging_to(snakemake.log[0]):
     inp = snakemake.input
     run_metrics(snakemake.output[0], scene=snakemake.wildcards.scene, sfm_json=inp.sfm, sparse_dir=inp.sparse,
                 scene_root=snakemake.params.root, cameras_gps=inp.get("cameras_gps"),
-                ground_truth_csv=inp.get("ground_truth"), geolocate_json=inp.get("geolocate"),
+                ground_truth_csv=inp.get("ground_truth"), models_json=inp.get("models"),
                 benchmark_dir=snakemake.params.benchmarks, max_error_m=snakemake.params.max_error_m,
                 seed=snakemake.params.seed)

@@ -1,8 +1,9 @@
-"""Rule sfm: photos -> results/{scene}/sparse/ and sfm.json."""
+"""Rule sfm: photos -> results/{scene}/sparse/ (largest model), submodels/<k>/ and sfm.json."""
 from wrivinder.logs import logging_to
 from wrivinder.sfm.reconstruct import run_sfm
 from wrivinder.sfm.settings import SfmSettings
 
 with logging_to(snakemake.log[0]):
     settings = SfmSettings(**{**snakemake.params.settings, "threads": snakemake.threads})
-    run_sfm(snakemake.input.images, snakemake.output.sparse, snakemake.output.report, settings)
+    run_sfm(snakemake.input.images, snakemake.output.sparse, snakemake.output.report, settings,
+            snakemake.output.submodels)

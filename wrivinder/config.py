@@ -7,7 +7,7 @@ from pathlib import Path
 
 from .dtm.settings import DtmSettings, NetworkSettings, TrainSettings
 from .errors import InputError
-from .geolocate.settings import FineSettings, GeolocateSettings, VerdictSettings
+from .geolocate.settings import FineSettings, GeolocateSettings, MergeSettings, VerdictSettings
 from .scene import LAYOUT_HELP, SceneLayout
 from .sfm.settings import SfmSettings
 from .splat.settings import DensifySettings, SplatSettings
@@ -193,6 +193,13 @@ def geolocate_settings(config: dict) -> dict:
     fine = vars(_pick(FineSettings, section.pop("fine", {})))
     verdict = vars(_pick(VerdictSettings, section.pop("verdict", {})))
     return {**vars(_pick(GeolocateSettings, section, seed=config["seed"])), "fine": fine, "verdict": verdict}
+
+
+def merge_settings(config: dict) -> dict:
+    """The merge of a scene's geolocated SfM models: geolocate.merge, and the verdict's bar."""
+    section = config.get("geolocate", {})
+    min_confidence = vars(_pick(VerdictSettings, section.get("verdict", {})))["min_confidence"]
+    return vars(_pick(MergeSettings, section.get("merge", {}), min_confidence=min_confidence))
 
 
 def geolocate_settings_from(values: dict) -> GeolocateSettings:

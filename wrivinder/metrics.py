@@ -84,9 +84,13 @@ def geolocation_errors(predicted: pd.DataFrame, truth: pd.DataFrame) -> dict:
 
 def stage_seconds(benchmark_dir) -> dict:
     """stage -> wall seconds from every Snakemake benchmark TSV (the ``s`` column; the mean
-    when a rule was benchmarked with repeats), the reporting stages left out."""
+    when a rule was benchmarked with repeats), the reporting stages left out. The stages of
+    the scene's other SfM models (``../models/<k>/benchmarks``) add to the same stage."""
     seconds = {}
-    for tsv in sorted(Path(benchmark_dir).glob("*.tsv")) if benchmark_dir else []:
+    if not benchmark_dir:
+        return seconds
+    scene_dir = Path(benchmark_dir).parent
+    for tsv in sorted(Path(benchmark_dir).glob("*.tsv")) + sorted(scene_dir.glob("models/*/benchmarks/*.tsv")):
         if tsv.stem in REPORTING_STAGES:
             continue
         try:
@@ -96,7 +100,7 @@ def stage_seconds(benchmark_dir) -> dict:
             continue
         value = pd.to_numeric(column, errors="coerce").mean()
         if np.isfinite(value):
-            seconds[tsv.stem] = float(value)
+            seconds[tsv.stem] = seconds.get(tsv.stem, 0.0) + float(value)
     return seconds
 
 
@@ -126,10 +130,29 @@ def _world2model_section(sparse_dir, truth, images_given, max_error_m, seed) -> 
     return section
 
 
+def per_model_errors(cameras_gps, truth: pd.DataFrame) -> list[dict]:
+    """The errors of each SfM model's cameras on their own (cameras_gps.csv's ``model`` column)."""
+    table = pd.read_csv(cameras_gps)
+    if "model" not in table.columns:
+        return []
+    table["image"] = table["image"].astype(str)
+    out = []
+    for k, rows in table.groupby("model"):
+        entry = {"model": int(k), "cameras": int(len(rows)), "verdict": str(rows["verdict"].iloc[0])}
+        try:
+            errors = geolocation_errors(rows[["image", "lat", "lon", "alt"]], truth)
+            entry.update({key: errors[key] for key in ("evaluated", "mean_m", "p67_m", "centroid_m")})
+        except ValueError as err:
+            entry["reason"] = str(err)
+        out.append(entry)
+    return out
+
+
 def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None, ground_truth_csv=None,
-                  geolocate_json=None, benchmark_dir=None, max_error_m: float = 5.0, seed: int = 0) -> dict:
+                  models_json=None, benchmark_dir=None, max_error_m: float = 5.0, seed: int = 0) -> dict:
     """metrics.json's content. ``cameras_gps`` is None for a scene without a satellite tile
-    (geolocation was not possible); the ground truth is ``ground_truth_csv`` or EXIF GPS."""
+    (geolocation was not possible); the ground truth is ``ground_truth_csv`` or EXIF GPS;
+    ``models_json`` is the merge of the scene's geolocated SfM models (verdict, coverage)."""
     sfm = read_json(sfm_json)
     given, registered = int(sfm["images_given"]), int(sfm["images_registered"])
     truth, truth_source = load_scene_ground_truth(scene_root, ground_truth_csv)
@@ -149,15 +172,17 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
         else:
             try:
                 geo.update(geolocation_errors(predicted, truth))
+                geo["per_model"] = per_model_errors(cameras_gps, truth)
             except ValueError as err:
                 geo["reason"] = str(err)
-        if geolocate_json and Path(geolocate_json).is_file():
-            located = read_json(geolocate_json)
+        if models_json and Path(models_json).is_file():
+            located = read_json(models_json)
             if located.get("placement") is not None:
                 geo["placement"] = located["placement"]
             geo["verdict"] = located.get("verdict")
             geo["confidence"] = located.get("confidence")
             geo["render_source"] = located.get("source")
+            out["coverage"] = located.get("coverage")
     out["geolocation"] = geo
     out["world2model"] = _world2model_section(sparse_dir, truth, given, max_error_m, seed)
 
@@ -170,13 +195,19 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
     # Table 2's figures, flat (null when not available)
     out["summary"] = {"world2model_m": out["world2model"]["p67_m"], "p67_m": geo["p67_m"], "mean_m": geo["mean_m"],
                       "centroid_m": geo["centroid_m"], "run_time_min": out["run_time_min"],
-                      "verdict": geo.get("verdict"), "confidence": geo.get("confidence")}
+                      "verdict": geo.get("verdict"), "confidence": geo.get("confidence"),
+                      "coverage": (out.get("coverage") or {}).get("fraction_written")}
     return out
 
 
 def run_metrics(out_json, **kwargs) -> dict:
     metrics = scene_metrics(**kwargs)
     s = metrics["summary"]
+    coverage = metrics.get("coverage")
+    if coverage:
+        log.info("%s: %d of %d photos have a position (%d in placed models), from %d SfM model(s)",
+                 metrics["scene"], coverage["cameras_written"], coverage["images_given"], coverage["cameras_placed"],
+                 len([m for m in coverage["models_found"] if m]))
     log.info("%s: registered %d/%d, World2Model p67 %s m, geolocation mean %s / p67 %s / centroid %s m, "
              "run time %.1f min", metrics["scene"], metrics["images_registered"], metrics["images_given"],
              _fmt(s["world2model_m"]), _fmt(s["mean_m"]), _fmt(s["p67_m"]), _fmt(s["centroid_m"]), s["run_time_min"])

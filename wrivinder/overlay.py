@@ -166,7 +166,8 @@ def draw_overlay(satellite: Satellite, predicted: pd.DataFrame | None, truth: pd
 
 
 def placement_outline(geolocate_json) -> np.ndarray | None:
-    """The placed render's corners in satellite pixels, from geolocate.json's ``placement``."""
+    """The placed render's corners in satellite pixels, from the ``placement`` of geolocate.json
+    (or models.json, which carries the largest model's)."""
     if geolocate_json is None or not Path(geolocate_json).is_file():
         return None
     placement = read_json(geolocate_json).get("placement")

@@ -32,6 +32,9 @@ from .correspond import Correspondences
 
 log = logging.getLogger(__name__)
 
+# what a merged camera table carries beside image,lat,lon,alt (geolocate/merge.py)
+PER_CAMERA_COLUMNS = ("model", "verdict", "confidence")
+
 
 @dataclass
 class ModelToWorld:
@@ -111,14 +114,21 @@ def write_cameras_csv(table: pd.DataFrame, path) -> None:
 def cameras_geojson(table: pd.DataFrame, scene: dict | None = None) -> dict:
     """A FeatureCollection of Points ([lon, lat] order, as GeoJSON wants), properties image
     and alt, and ``scene`` (the verdict and confidence) on the collection and on every point,
-    so a point copied out of the file still says how far to trust it."""
+    so a point copied out of the file still says how far to trust it. A point's own model,
+    verdict and confidence (columns of ``table``) replace the scene's."""
     scene = scene or {}
+    own = [c for c in PER_CAMERA_COLUMNS if c in table.columns]
     return {"type": "FeatureCollection", **({"properties": scene} if scene else {}),
             "features": [{"type": "Feature",
                           "geometry": {"type": "Point",
-                                       "coordinates": [round(float(r.lon), 9), round(float(r.lat), 9)]},
-                          "properties": {"image": str(r.image), "alt": round(float(r.alt), 3), **scene}}
-                         for r in table.itertuples(index=False)]}
+                                       "coordinates": [round(float(r["lon"]), 9), round(float(r["lat"]), 9)]},
+                          "properties": {"image": str(r["image"]), "alt": round(float(r["alt"]), 3), **scene,
+                                         **{c: _plain(r[c]) for c in own}}}
+                         for _, r in table.iterrows()]}
+
+
+def _plain(value):
+    return value.item() if isinstance(value, np.generic) else value
 
 
 def write_cameras_geojson(table: pd.DataFrame, path, scene: dict | None = None) -> None:

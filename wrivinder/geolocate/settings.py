@@ -50,6 +50,18 @@ class VerdictSettings:
 
 
 @dataclass(frozen=True)
+class MergeSettings:
+    """How the geolocations of a scene's SfM models check each other (merge.py)."""
+
+    # two models agree when the photos that link them are placed at most this far apart
+    # (median): a photo in both, or a pair verified across them with link_min_inliers
+    # (weaker pairs across models were look-alikes 44-64 m apart on a split V2)
+    agree_m: float = 30.0
+    link_min_inliers: int = 100
+    min_confidence: float = 0.6  # the verdict's (geolocate.verdict.min_confidence)
+
+
+@dataclass(frozen=True)
 class GeolocateSettings:
     fine: FineSettings = field(default_factory=FineSettings)
     verdict: VerdictSettings = field(default_factory=VerdictSettings)

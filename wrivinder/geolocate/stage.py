@@ -3,7 +3,7 @@ satellite, judge how far to trust the one kept, tie the model to the world throu
 render, and put every registered camera in WGS84.
 
 dtm.json + zenith.png + zenith_ortho.png + zenith.json + footprint.json + sparse/ + splat.ply
-+ satellite.tif -> cameras_gps.csv, cameras.geojson, geolocate.json
++ satellite.tif -> cameras_model.csv (this model's cameras), geolocate.json
 """
 
 import logging
@@ -23,8 +23,7 @@ from ..splat.views import load_reconstruction, sparse_points
 from ..world2model import camera_centres
 from ..zenith.frame import ZenithFrame
 from ..zenith.png import read_rgba_png
-from .cameras import (cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv,
-                      write_cameras_geojson)
+from .cameras import cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv
 from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
                          sfm_correspondences)
 from .matcher import KeypointMatcher
@@ -51,7 +50,7 @@ def read_dtm(dtm_json, zenith_size) -> dict:
 
 
 def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
-                  cameras_csv, cameras_geojson, report_json, settings: GeolocateSettings) -> dict:
+                  cameras_csv, report_json, settings: GeolocateSettings) -> dict:
     """``renders``: source name -> RGBA PNG in the zenith frame (``splat``: zenith.png,
     ``ortho``: zenith_ortho.png), the renders the placement search ran on."""
     t0 = time.perf_counter()
@@ -134,7 +133,6 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
         "seconds": time.perf_counter() - t0,
     }
     write_cameras_csv(table, cameras_csv)
-    write_cameras_geojson(table, cameras_geojson, {"verdict": verdict["verdict"], "confidence": verdict["confidence"]})
     write_json(report_json, report)
     log.info("geolocate: fine %s (%s), %d correspondences (%d ground, %d sfm), %d inliers, median residual %.3f m, "
              "%d cameras, %.1f s", fine.backend, "accepted" if fine.accepted else "DTM kept", len(corr),

@@ -1,4 +1,5 @@
-"""The SfM stage: photos -> COLMAP binary model of the largest registered component + report."""
+"""The SfM stage: photos -> COLMAP binary models (the largest, and the others big enough to be
+geolocated on their own) + report."""
 
 import logging
 import tempfile
@@ -14,6 +15,7 @@ from ..errors import StageError
 from ..io import atomic_dir, write_json
 from ..scene import check_images
 from .features import extract
+from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
 from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
 
@@ -92,6 +94,7 @@ class SfmRun:
     pairs: int
     pair_selection: str
     verified_pairs: int
+    cross_pairs: list[dict]  # verified photo pairs across models (``models.cross_model_pairs``)
     seconds: dict
 
 
@@ -126,11 +129,13 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
                          f"overlap among {len(names)} photos)")
     log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
              seconds["mapping"])
-    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, seconds)
+    cross = cross_model_pairs(database, models)
+    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, cross, seconds)
 
 
-def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
-    """Reconstruct; write the largest model to ``sparse_out`` and the report to ``report_out``."""
+def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels_out=None) -> dict:
+    """Reconstruct; write the largest model to ``sparse_out``, the others of at least
+    ``settings.min_model_images`` photos to ``submodels_out/<index>``, the report to ``report_out``."""
     images_dir, sparse_out = Path(images_dir), Path(sparse_out)
     sparse_out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=".sfm-", dir=sparse_out.parent) as work_dir:
@@ -140,16 +145,30 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings) -> dict:
         fraction = summary["images_registered"] / len(names)
         log.info("largest model registers %d/%d, %d points, %.3f px", summary["images_registered"], len(names),
                  summary["points"], summary["mean_reprojection_error_px"])
-        if fraction < settings.min_registered_fraction:
-            raise StageError(f"{images_dir}: SfM registered only {summary['images_registered']} of {len(names)} photos "
-                             f"({fraction:.0%}) in its largest model; sfm.min_registered_fraction is "
+        geolocated = models_to_geolocate(run.models, settings.min_model_images) if submodels_out else [0]
+        in_geolocated = len({name for k in geolocated for name in model_image_names(run.models[k])})
+        if in_geolocated / len(names) < settings.min_registered_fraction:
+            raise StageError(f"{images_dir}: SfM registered only {in_geolocated} of {len(names)} photos "
+                             f"({in_geolocated / len(names):.0%}) in models of at least {settings.min_model_images} "
+                             f"(largest {summary['images_registered']}); sfm.min_registered_fraction is "
                              f"{settings.min_registered_fraction:.0%}. Photos need more overlap.")
         with atomic_dir(sparse_out) as tmp:
             best.write(tmp)
+        if submodels_out:
+            write_submodels(run.models, geolocated, submodels_out)
+    models = [{"model": k, "images": model_image_names(rec), "images_registered": rec.num_reg_images(),
+               "geolocated": k in geolocated} for k, rec in enumerate(run.models)]
+    if len(geolocated) > 1:
+        log.info("%d more model(s) geolocated on their own: %s photos; %d of %d photos in geolocated models",
+                 len(geolocated) - 1, [models[k]["images_registered"] for k in geolocated[1:]], in_geolocated,
+                 len(names))
     report = {"images_given": len(names), **summary, "registered_fraction": fraction,
               "unregistered": sorted(set(names) - {best.image(i).name for i in best.reg_image_ids()}),
-              "models_found": [m.num_reg_images() for m in run.models], "pairs": run.pairs,
-              "pair_selection": run.pair_selection, "verified_pairs": run.verified_pairs, "cameras": run.cameras,
-              "mapper": settings.mapper, "seconds": run.seconds, "seconds_total": sum(run.seconds.values())}
+              "models_found": [m.num_reg_images() for m in run.models], "models": models,
+              "min_model_images": settings.min_model_images,
+              "images_in_geolocated_models": in_geolocated, "cross_model_pairs": run.cross_pairs,
+              "pairs": run.pairs, "pair_selection": run.pair_selection, "verified_pairs": run.verified_pairs,
+              "cameras": run.cameras, "mapper": settings.mapper, "seconds": run.seconds,
+              "seconds_total": sum(run.seconds.values())}
     write_json(report_out, report)
     return report

@@ -26,5 +26,8 @@ class SfmSettings:
     # ground is seen twice (V2), they are what the next photo registers against.
     two_view_tracks: bool = True
     min_registered_fraction: float = 0.5
+    # Models after the largest with at least this many photos are geolocated on their own. Each
+    # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).
+    min_model_images: int = 10
     seed: int = 0
     threads: int = 2
