@@ -69,7 +69,8 @@ ortho:                         # zenith_ortho.png: the photos' own ground pixels
 
 metric:
   backend: camera_height       # camera_height | known | mono_depth (needs depth_weights)
-  camera_height_m: 1.65        # ground photos are taken 1.4-1.9 m up
+  camera_height_m: 1.65        # ground photos are taken 1.4-1.9 m up; scene.yaml's camera_height_m or
+                               # the photos' DJI XMP RelativeAltitude come first
   height_tolerance: 0.25
   known_metres_per_unit: null  # with backend: known
   depth_weights: null          # backend mono_depth: local metric-depth transformers checkpoint folder

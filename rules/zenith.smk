@@ -50,6 +50,7 @@ rule zenith:
     input:
         sparse="results/{scene}/sparse",
         splat="results/{scene}/splat.ply",
+        scene=lambda w: f"results/{scene_of(w.scene)}/scene.json",
         satellite=optional_satellite,
         images=segmentation_photos,
     output:
@@ -75,6 +76,7 @@ rule zenith:
 rule metric:
     input:
         zenith="results/{scene}/zenith.json",
+        scene=lambda w: f"results/{scene_of(w.scene)}/scene.json",
         zenith_png="results/{scene}/zenith.png",
         satellite=optional_satellite,
         sparse=mono_depth_sparse,

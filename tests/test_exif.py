@@ -3,7 +3,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wrivinder.exif import camera_exif, read_gps, read_photo_info, save_jpeg
+from wrivinder.exif import camera_exif, read_gps, read_photo_info, read_relative_altitude, save_jpeg
 
 LUND = Path(__file__).resolve().parents[2] / "shared" / "data" / "lund" / "images"
 
@@ -32,3 +32,21 @@ def test_lund_35mm_focal_and_gps():
     lat, lon, alt = read_gps(LUND / "01.jpg")
     assert lat == pytest.approx(55.69817, abs=1e-4) and lon == pytest.approx(13.19539, abs=1e-4)
     assert alt == pytest.approx(37.0)
+
+
+def _with_xmp(path, xmp: bytes):
+    """Insert an XMP APP1 segment after the JPEG's start-of-image marker, as DJI cameras do."""
+    data = path.read_bytes()
+    payload = b"http://ns.adobe.com/xap/1.0/\x00" + xmp
+    path.write_bytes(data[:2] + b"\xff\xe1" + (len(payload) + 2).to_bytes(2, "big") + payload + data[2:])
+
+
+@pytest.mark.parametrize("xmp", [b'<rdf:Description drone-dji:RelativeAltitude="+49.80" drone-dji:Gimbal="-55"/>',
+                                 b"<drone-dji:RelativeAltitude>+49.80</drone-dji:RelativeAltitude>"])
+def test_dji_relative_altitude_is_read_from_xmp(tmp_path, xmp):
+    path = tmp_path / "dji.jpg"
+    save_jpeg(path, np.zeros((24, 32, 3), np.uint8), camera_exif(30.0, 32, 24, "DJI", "FC3170"))
+    assert read_relative_altitude(path) is None
+    _with_xmp(path, xmp)
+    assert read_relative_altitude(path) == pytest.approx(49.8)
+    assert read_photo_info(path).width == 32  # still a readable JPEG

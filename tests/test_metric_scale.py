@@ -21,3 +21,21 @@ def test_known_scale_and_distance():
         scale_from_known()
     with pytest.raises(ValueError, match="camera-height prior"):
         scale_from_camera_heights([1.0, -1.0], 1.65)
+
+
+def test_the_scenes_camera_height_comes_before_configs(tmp_path):
+    from wrivinder.io import write_json
+    from wrivinder.metric.footprint import estimate_scale
+    from wrivinder.metric.scale import camera_height_prior
+    from wrivinder.zenith.settings import MetricSettings
+
+    zenith = {"camera_heights_units": [2.0, 2.1, 1.9, 2.0]}
+    assert camera_height_prior(1.65) == (1.65, "config metric.camera_height_m")
+    said = {"camera_height_m": 50.0, "source": "scene.yaml camera_height_m"}
+    write_json(tmp_path / "scene.json", {"camera_height": said})
+    estimate = estimate_scale(zenith, MetricSettings(camera_height_m=1.65), scene_json=tmp_path / "scene.json")
+    assert estimate.metres_per_unit == pytest.approx(25.0)
+    assert estimate.details["camera_height_source"] == "scene.yaml camera_height_m"
+    write_json(tmp_path / "eye.json", {"camera_height": None})
+    eye = estimate_scale(zenith, MetricSettings(), scene_json=tmp_path / "eye.json")
+    assert eye.metres_per_unit == pytest.approx(0.825)

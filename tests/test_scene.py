@@ -113,3 +113,14 @@ def test_satellite_sample_reads_the_pixel_under_a_lonlat(tmp_path):
     np.testing.assert_array_equal(sat.sample(lon, lat), [[200, 10, 60], [100, 100, 100]])
     many = sat.sample(np.full(40000, lon[1]), np.full(40000, lat[1]))  # more points than cv2.remap takes at once
     assert many.shape == (40000, 3) and (many == 100).all()
+
+
+def test_camera_height_comes_from_scene_yaml_else_none(tmp_path):
+    _photos(tmp_path / "images", 3)
+    assert validate_scene(tmp_path, 3, need_satellite=False)["camera_height"] is None
+    (tmp_path / "scene.yaml").write_text("camera_height_m: 50\n")
+    said = validate_scene(tmp_path, 3, need_satellite=False)["camera_height"]
+    assert said == {"camera_height_m": 50.0, "source": "scene.yaml camera_height_m"}
+    (tmp_path / "scene.yaml").write_text("camera_height_m: high\n")
+    with pytest.raises(InputError, match="scene.yaml.*positive number"):
+        validate_scene(tmp_path, 3, need_satellite=False)

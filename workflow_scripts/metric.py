@@ -1,4 +1,5 @@
-"""Rule metric: zenith.json (+ satellite) (+ sparse/ and photos, backend mono_depth only) -> footprint.json."""
+"""Rule metric: zenith.json + scene.json (camera height) (+ satellite) (+ sparse/ and photos, backend
+mono_depth only) -> footprint.json."""
 from wrivinder.logs import logging_to
 from wrivinder.metric.footprint import run_metric
 from wrivinder.zenith.settings import MetricSettings
@@ -6,4 +7,5 @@ from wrivinder.zenith.settings import MetricSettings
 with logging_to(snakemake.log[0]):
     run_metric(snakemake.input.zenith, snakemake.input.zenith_png, snakemake.input.satellite or None,
                snakemake.output[0], MetricSettings(**snakemake.params.settings),
-               sparse_dir=snakemake.input.sparse or None, images_dir=snakemake.input.images or None)
+               sparse_dir=snakemake.input.sparse or None, images_dir=snakemake.input.images or None,
+               scene_json=snakemake.input.scene)

@@ -1,4 +1,5 @@
-"""Rule overlay: satellite.tif + cameras_gps.csv + models.json (the largest model's placement) (+ ground truth) -> overlay.png."""
+"""Rule overlay: satellite.tif + cameras_gps.csv + models.json (the largest model's placement)
+(+ ground truth) -> overlay.png."""
 from wrivinder.logs import logging_to
 
 with logging_to(snakemake.log[0]):

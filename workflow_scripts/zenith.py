@@ -1,5 +1,5 @@
-"""Rule zenith: sparse/ + splat.ply (+ satellite for the pixel size) (+ photos, learned segmentation only)
--> zenith.png, zenith_points.png, zenith.json."""
+"""Rule zenith: sparse/ + splat.ply + scene.json (camera height) (+ satellite for the pixel size)
+(+ photos, learned segmentation only) -> zenith.png, zenith_points.png, zenith.json."""
 from wrivinder.config import zenith_settings_from
 from wrivinder.logs import logging_to
 from wrivinder.zenith.stage import run_zenith
@@ -7,4 +7,5 @@ from wrivinder.zenith.stage import run_zenith
 with logging_to(snakemake.log[0]):
     run_zenith(snakemake.input.sparse, snakemake.input.splat, snakemake.input.satellite or None,
                snakemake.output.png, snakemake.output.points_png, snakemake.output.report,
-               zenith_settings_from(snakemake.params.settings), images_dir=snakemake.input.images or None)
+               zenith_settings_from(snakemake.params.settings), images_dir=snakemake.input.images or None,
+               scene_json=snakemake.input.scene)

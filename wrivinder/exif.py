@@ -1,5 +1,7 @@
-"""EXIF the pipeline reads (focal length, camera make/model, GPS) and writes (synthetic photos)."""
+"""EXIF the pipeline reads (focal length, camera make/model, GPS; DJI's XMP height) and writes
+(synthetic photos)."""
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -91,3 +93,14 @@ def camera_exif(focal_px: float, width: int, height: int, make: str, model: str,
 
 def save_jpeg(path: Path, rgb, exif: Image.Exif, quality: int = 92) -> None:
     Image.fromarray(rgb).save(path, format="JPEG", quality=quality, exif=exif)
+
+
+XMP_HEAD_BYTES = 256 * 1024  # XMP sits in an APP1 segment near the file's start
+_RELATIVE_ALTITUDE = re.compile(rb"drone-dji:RelativeAltitude(?:=\"|>)\s*([+-]?[0-9]+(?:\.[0-9]+)?)")
+
+
+def read_relative_altitude(path) -> float | None:
+    """DJI's XMP ``drone-dji:RelativeAltitude`` (metres above the take-off point), when present."""
+    with open(path, "rb") as f:
+        found = _RELATIVE_ALTITUDE.search(f.read(XMP_HEAD_BYTES))
+    return float(found.group(1)) if found else None

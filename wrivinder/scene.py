@@ -19,6 +19,7 @@ from PIL import Image, UnidentifiedImageError
 from rasterio.errors import NotGeoreferencedWarning, RasterioIOError
 
 from .errors import InputError
+from .exif import read_relative_altitude
 from .geodesy import GeoGrid
 from .sampling import sample_points
 
@@ -190,11 +191,28 @@ def load_metadata(path) -> dict:
     return data
 
 
+def scene_camera_height(metadata: dict, metadata_path, images_dir, names) -> dict | None:
+    """How high the cameras were above the ground, when the scene says: scene.yaml's
+    ``camera_height_m``, else the median of the photos' DJI XMP ``RelativeAltitude``."""
+    if "camera_height_m" in metadata:
+        value = metadata["camera_height_m"]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise InputError(metadata_path, f"camera_height_m must be a positive number of metres, got {value!r}")
+        return {"camera_height_m": float(value), "source": "scene.yaml camera_height_m"}
+    heights = [h for h in (read_relative_altitude(Path(images_dir) / n) for n in names) if h is not None and h > 0]
+    if not heights:
+        return None
+    return {"camera_height_m": float(np.median(heights)),
+            "source": f"XMP drone-dji:RelativeAltitude (median of {len(heights)} of {len(names)} photos)"}
+
+
 def validate_scene(root, min_images: int, need_satellite: bool = True) -> dict:
     """Check the whole scene folder; return a summary (counts, CRS, GSD)."""
     layout = SceneLayout(Path(root))
     names = check_images(layout.images_dir, min_images)
-    summary = {"root": str(layout.root), "images": len(names), "metadata": load_metadata(layout.metadata)}
+    metadata = load_metadata(layout.metadata)
+    summary = {"root": str(layout.root), "images": len(names), "metadata": metadata,
+               "camera_height": scene_camera_height(metadata, layout.metadata, layout.images_dir, names)}
     gt = load_ground_truth(layout.ground_truth, names) if layout.ground_truth.is_file() else None
     summary["ground_truth_rows"] = 0 if gt is None else len(gt)
     summary["satellite"] = layout.satellite.exists()

@@ -13,7 +13,7 @@ from ..io import read_json, write_json
 from ..scene import load_satellite
 from ..zenith.frame import ZenithFrame
 from ..zenith.settings import MetricSettings
-from .scale import scale_from_camera_heights, scale_from_known
+from .scale import camera_height_prior, scale_from_camera_heights, scale_from_known
 
 log = logging.getLogger(__name__)
 
@@ -28,7 +28,7 @@ def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
     return float(np.mean([footprint["W_px"] / zenith_size[0], footprint["H_px"] / zenith_size[1]]))
 
 
-def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None):
+def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None, scene_json=None):
     """The configured backend's scale; ``mono_depth`` also reads the SfM model and photos."""
     if settings.backend not in BACKENDS:
         raise ValueError(f"metric.backend must be one of {BACKENDS}, got {settings.backend!r}")
@@ -39,7 +39,11 @@ def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, imag
 
         return scale_from_mono_depth(sparse_dir, images_dir, settings)
     heights = np.asarray(zenith["camera_heights_units"], float)
-    return scale_from_camera_heights(heights, settings.camera_height_m, settings.height_tolerance)
+    prior_m, source = camera_height_prior(settings.camera_height_m, scene_json)
+    log.info("metric: cameras %.2f m above the ground (%s)", prior_m, source)
+    estimate = scale_from_camera_heights(heights, prior_m, settings.height_tolerance)
+    estimate.details = {"camera_height_m": prior_m, "camera_height_source": source}
+    return estimate
 
 
 def coverage_box(alpha: np.ndarray, threshold: float = 0.5):
@@ -51,10 +55,10 @@ def coverage_box(alpha: np.ndarray, threshold: float = 0.5):
 
 
 def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: MetricSettings, sparse_dir=None,
-               images_dir=None) -> dict:
+               images_dir=None, scene_json=None) -> dict:
     zenith = read_json(zenith_json)
     frame = ZenithFrame.from_dict(zenith["zenith"])
-    scale = estimate_scale(zenith, settings, sparse_dir, images_dir)
+    scale = estimate_scale(zenith, settings, sparse_dir, images_dir, scene_json)
     metres_per_px = frame.units_per_pixel * scale.metres_per_unit
     alpha = cv2.imread(str(zenith_png), cv2.IMREAD_UNCHANGED)[..., 3].astype(np.float32) / 255
     box = coverage_box(alpha)

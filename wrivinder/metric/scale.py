@@ -2,8 +2,11 @@
 user-given scale or known distance, and monocular metric depth (only with local weights)."""
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from ..io import read_json
 
 
 @dataclass
@@ -22,6 +25,16 @@ class ScaleEstimate:
         if self.details is not None:
             out["details"] = self.details
         return out
+
+
+def camera_height_prior(config_m: float, scene_json=None) -> tuple[float, str]:
+    """Metres the cameras stood above the ground, and where that comes from: what the scene
+    says (scene.yaml or the photos' XMP, in the scene check's scene.json) before config's."""
+    scene = read_json(scene_json) if scene_json and Path(scene_json).is_file() else {}
+    said = scene.get("camera_height")
+    if said:
+        return float(said["camera_height_m"]), said["source"]
+    return config_m, "config metric.camera_height_m"
 
 
 def scale_from_camera_heights(heights_units, prior_m: float, tolerance: float = 0.25) -> ScaleEstimate:

@@ -15,7 +15,7 @@ class SegmentationSettings:
 
 @dataclass(frozen=True)
 class ZenithSettings:
-    camera_height_m: float = 1.65  # prior, only to pick the pixel size here
+    camera_height_m: float = 1.65  # prior (unless the scene gives its own), only to pick the pixel size here
     pixel_gsd_fraction: float = 0.5  # zenith pixel = this x satellite ground sampling distance
     default_pixel_m: float = 0.1  # when the scene has no satellite tile
     ground_band_frac: float = 0.35  # render Gaussians within this x camera height of the ground

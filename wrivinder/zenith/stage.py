@@ -11,7 +11,7 @@ import numpy as np
 import torch
 
 from ..io import write_json
-from ..metric.scale import scale_from_camera_heights
+from ..metric.scale import camera_height_prior, scale_from_camera_heights
 from ..scene import load_satellite
 from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
@@ -53,13 +53,14 @@ def find_ground(rec, xyz, centres, R, images_dir, settings: ZenithSettings):
 
 
 def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_out, settings: ZenithSettings,
-               images_dir=None) -> dict:
+               images_dir=None, scene_json=None) -> dict:
     t0 = time.perf_counter()
     rec = load_reconstruction(sparse_dir)
     xyz, rgb = sparse_points(rec)
     R, centres = camera_poses(rec)
     vertical, segmentation = find_ground(rec, xyz, centres, R, images_dir, settings)
-    provisional = scale_from_camera_heights(vertical.camera_heights, settings.camera_height_m)
+    prior_m, _ = camera_height_prior(settings.camera_height_m, scene_json)
+    provisional = scale_from_camera_heights(vertical.camera_heights, prior_m)
     pixel_m = settings.default_pixel_m
     if satellite is not None and Path(satellite).is_file():
         pixel_m = settings.pixel_gsd_fraction * float(np.mean(load_satellite(satellite).grid.ground_sampling_distance_m()))
@@ -88,7 +89,7 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
     write_rgba_png(png_out, rgba)
     write_rgba_png(points_png_out, render_points(frame, xyz, (rgb * 255).astype(np.uint8)))
     report = {"vertical": {"up_model": vertical.up, "method": vertical.method, "conditioning": vertical.conditioning,
-                           "candidates": vertical.candidates,
+                           "candidates": vertical.candidates, "first_vertical": vertical.hint,
                            "why": "the candidate whose smallest/middle eigenvalue ratio is lower is better defined"},
               "ground_plane": {"normal_model": vertical.up, "offset_model": vertical.ground_offset,
                                "points": int(vertical.ground_mask.sum()), "of_points": len(xyz),

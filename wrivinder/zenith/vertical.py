@@ -1,11 +1,17 @@
 """Which way is up, and which SfM points are ground (no learned model needed).
 
-Photos are taken upright from 1.4-2 m above the ground, so (1) the cameras' own image-up
-vectors give a first vertical, (2) the ground is a plane below every camera at about the
-same height, and (3) the camera centres lie on a second plane parallel to it. The
+Photos are taken from about one height above the ground (a person's eyes, a drone at
+constant altitude), so (1) the camera centres lie on a plane whose normal is a first
+vertical, (2) the ground is a plane below every camera at about the same height, parallel
+to it. Where the centres are not spread over a plane (a straight street), the cameras'
+own image-up vectors give the first vertical instead; that holds only for upright photos
+(it is 57 deg off on drone photos pitched 57 deg down, 16 deg on V1's photos pitched 18). The
 paper's PCA rule (smallest-variance axis of ground points and camera centres, sign from
-the cameras) and a joint fit of the two parallel planes are both computed; the one with
-the clearer smallest eigenvalue (better conditioned) is used, and both are reported.
+the cameras), a joint fit of the two parallel planes and (where it is the first vertical)
+the centres' plane alone are computed; the one with the clearer smallest eigenvalue
+(better conditioned) is used, and all are reported. On eye-level walks the joint fit wins
+(V1 0.009 deg, V2 0.03 deg from the truth); over R1's sloping, built-up ground seen from a
+drone the centres' plane does (0.2 deg, where the joint fit is 3.2 deg off).
 The ground is the lowest distinct level below the cameras, not merely the fullest: a line
 of features along the facades can hold more points. A learned segmentation
 (zenith/segment.py) can restrict the ground candidates."""
@@ -15,12 +21,18 @@ from dataclasses import dataclass
 import numpy as np
 
 
+# the camera centres span a plane (not a line) whose thickness is this small a share of it
+MAX_PLANE_RATIO = 0.01
+MIN_SPREAD_RATIO = 0.01
+
+
 @dataclass
 class Vertical:
     up: np.ndarray  # unit vector in the model frame
     method: str  # "pca" or "joint_planes"
     conditioning: dict  # method -> smallest / middle eigenvalue (smaller = better defined)
     candidates: dict  # method -> up vector
+    hint: dict  # the first vertical: which cue, its vector, and how the cues compared
     ground_offset: float  # up . x of the ground plane
     camera_heights: np.ndarray  # per camera, model units above the ground plane
     ground_mask: np.ndarray  # (N,) bool over the SfM points
@@ -31,6 +43,24 @@ def camera_up_prior(R_cam_from_world: np.ndarray) -> np.ndarray:
     ups = -R_cam_from_world[:, 1, :]
     mean = ups.mean(0)
     return mean / np.linalg.norm(mean)
+
+
+def vertical_hint(centres: np.ndarray, R_cam_from_world: np.ndarray) -> dict:
+    """The first vertical: the normal of the camera centres' plane where they span one (sign
+    from the photos' image-up, right for any pitch above -90 deg), else the image-up prior."""
+    prior = camera_up_prior(R_cam_from_world)
+    out = {"camera_up": prior, "source": "camera_up"}
+    if len(centres) >= 3:
+        values, vectors = np.linalg.eigh(np.cov((centres - centres.mean(0)).T))
+        thickness, spread = values[0] / max(values[1], 1e-12), values[1] / max(values[2], 1e-12)
+        normal = _orient(vectors[:, 0], prior)
+        out.update(centres_plane=normal, centres_plane_thickness=float(thickness),
+                   centres_plane_spread=float(spread),
+                   angle_between_deg=float(np.degrees(np.arccos(np.clip(normal @ prior, -1, 1)))))
+        if thickness < MAX_PLANE_RATIO and spread > MIN_SPREAD_RATIO:
+            out["source"] = "centres_plane"
+    out["up"] = out["centres_plane"] if out["source"] == "centres_plane" else prior
+    return out
 
 
 def _eig(scatter):
@@ -104,7 +134,8 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
     intersection with the plane band (a mislabelled point off the plane, or an unlabelled
     one on it, is not ground). Without it, every point is a candidate (geometric ground)."""
     semantic = None if semantic is None else np.asarray(semantic, bool)
-    hint = camera_up_prior(R_cam_from_world)
+    first = vertical_hint(centres, R_cam_from_world)
+    hint = first["up"]
     # ground candidates: points below the cameras, within a generous band
     spread = np.median(np.linalg.norm(centres - np.median(centres, 0), axis=1)) + 1e-9
     heights = (points - centres.mean(0)) @ hint
@@ -134,6 +165,9 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
         cond = {}
         cands["pca"], cond["pca"] = pca_vertical(ground, centres, up)
         cands["joint_planes"], cond["joint_planes"] = joint_plane_vertical(ground, centres, up)
+        if first["source"] == "centres_plane":  # a flight at one height: its plane alone may be the flattest
+            cands["centres_plane"], cond["centres_plane"] = _orient(first["centres_plane"], up), \
+                first["centres_plane_thickness"]
         method = min(cond, key=cond.get)
         up = cands[method]
         offset = float(np.median(ground @ up))
@@ -141,4 +175,4 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
     mask = np.abs(points @ up - offset) < inlier_frac * float(np.median(heights))
     if semantic is not None:
         mask &= semantic
-    return Vertical(up, method, cond, cands, offset, heights, mask)
+    return Vertical(up, method, cond, cands, first, offset, heights, mask)
