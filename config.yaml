@@ -270,6 +270,10 @@ scenes:
     {root: ../shared/data/validation/V2, display_name: V2 (validation), dataset_type: Reconstructed Area,
      source: independent synthetic generator, satellite_source: "synthetic NAIP-like (UTM 33N, 0.5 m)",
      image_count: 150}
+  R1:  # real drone photos (about 50 m up) and a real orthophoto; camera_height_m in its scene.yaml
+    {root: ../shared/data/real/R1, display_name: "R1 (real, drone)", dataset_type: Image Density,
+     source: "public-domain DJI Mavic Air 2 photos, Chía, Colombia",
+     satellite_source: "orthophoto of the same flight (EPSG:32618, 0.3 m, RGBA)", image_count: 31}
   lund:
     {root: ../shared/data/lund, display_name: Lund street (OpenSfM sample), dataset_type: Street walk,
      source: OpenSfM sample data, satellite_source: none, image_count: 29}

@@ -24,7 +24,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 
 from sfm_benchmark import machine, scene_dir  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
-from wrivinder.metric.scale import scale_from_camera_heights  # noqa: E402
+from wrivinder.metric.scale import camera_height_prior, scale_from_camera_heights  # noqa: E402
 from wrivinder.scene import load_satellite  # noqa: E402
 from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
 from wrivinder.splat.views import camera_poses, sparse_points  # noqa: E402
@@ -73,8 +73,9 @@ def main():
         xyz, _ = sparse_points(rec)
         R, centres = camera_poses(rec)
         v = find_vertical(xyz, centres, R, np.random.default_rng(config["seed"]))
-        scale = scale_from_camera_heights(v.camera_heights, config["metric"]["camera_height_m"],
-                                          config["metric"]["height_tolerance"])
+        height_m, height_source = camera_height_prior(config["metric"]["camera_height_m"],
+                                                      REPO / "results" / scene / "scene.json")
+        scale = scale_from_camera_heights(v.camera_heights, height_m, config["metric"]["height_tolerance"])
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),
                   "command": f"python benchmarks/zenith_benchmark.py {scene}", "truth": gt_source,
                   "vertical_method": v.method, "vertical_error_deg": angle_deg(v.up, true_up),
@@ -85,7 +86,8 @@ def main():
                   # (near 0 for a straight walk, whose roll about the street the truth cannot fix)
                   "truth_planarity": truth_spread(gt), "ground_points": int(v.ground_mask.sum()), "points": len(xyz),
                   "scale_est_m_per_unit": scale.metres_per_unit, "scale_true_m_per_unit": truth.scale,
-                  "scale_error": scale.metres_per_unit / truth.scale - 1, "scale_spread": scale.spread}
+                  "scale_error": scale.metres_per_unit / truth.scale - 1, "scale_spread": scale.spread,
+                  "camera_height_m": height_m, "camera_height_source": height_source}
         footprint = REPO / "results" / scene / "footprint.json"
         if footprint.is_file():
             fp = json.loads(footprint.read_text())
