@@ -37,6 +37,7 @@ sfm:
 splat:
   iterations: 2500             # about 9 min for 80 photos on 2 cores
   downscale: 4.0               # train at photo size / 4 (256x192 for 1024x768 photos)
+  max_train_pixels: 50000      # ... at most (2000x1125 drone photos: 298x168, not 500x281)
   sh_degree: 3
   holdout_every: 8             # every 8th photo is held out for the PSNR/SSIM report
   lambda_dssim: 0.2

@@ -35,6 +35,7 @@ properties:
     properties:
       iterations: {type: integer, minimum: 1}
       downscale: {type: number, minimum: 1}
+      max_train_pixels: {type: integer, minimum: 64}
       sh_degree: {type: integer, minimum: 0, maximum: 3}
       holdout_every: {type: integer, minimum: 0}
       lambda_dssim: {type: number, minimum: 0, maximum: 1}

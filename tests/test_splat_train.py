@@ -23,3 +23,12 @@ def test_tiny_scene_trains_densifies_and_saves_in_the_sfm_frame(tiny_sfm, tiny_s
     lo, hi = np.percentile(points, 2, axis=0), np.percentile(points, 98, axis=0)
     inside = np.all((cloud.means > lo - 0.2 * (hi - lo)) & (cloud.means < hi + 0.2 * (hi - lo)), axis=1)
     assert inside.mean() > 0.95  # no hidden normalisation: the splats sit where the sparse points are
+
+
+def test_large_photos_train_at_a_bounded_size():
+    from wrivinder.splat.views import training_size
+
+    assert training_size(1024, 768, 4.0, 50_000) == (256, 192)  # under the bound: photo size / downscale
+    w, h = training_size(2000, 1125, 4.0, 50_000)  # a drone photo: /4 would be 500x281
+    assert w * h <= 50_500 and abs(w / h - 2000 / 1125) < 0.02 and (w, h) == (298, 168)
+    assert training_size(2000, 1125, 4.0, None) == (500, 281)

@@ -159,3 +159,17 @@ def test_tiny_scene_mosaic_matches_the_tile_where_the_truth_puts_it(tiny_splat, 
                       tmp_path / "bad_splat.json", tmp_path / "z.json", tmp_path / "o2.png", tmp_path / "o2.json",
                       OrthoSettings())
     assert blind["splats_occlude"] is False and blind["coverage"] >= report["coverage"]
+
+
+def test_colours_are_sampled_at_any_number_of_points():
+    """A 1117 x 1117 zenith render (R1) is 1.2 M points: more than cv2.remap takes in one column."""
+    from wrivinder.zenith.ortho import remap_points
+
+    photo = np.zeros((40, 60, 3), np.uint8)
+    photo[..., 0] = np.arange(60, dtype=np.uint8)[None, :]
+    photo[..., 1] = np.arange(40, dtype=np.uint8)[:, None]
+    rng = np.random.default_rng(0)
+    px = np.c_[rng.uniform(0, 59, 40_000), rng.uniform(0, 39, 40_000)].astype(np.float32)
+    colours = remap_points(photo, px)
+    assert colours.shape == (40_000, 3)
+    np.testing.assert_allclose(colours[:, :2], px, atol=0.51)  # bilinear on a ramp: the position itself

@@ -20,6 +20,9 @@ class DensifySettings:
 class SplatSettings:
     iterations: int = 2500
     downscale: float = 4.0  # training resolution = photo size / downscale
+    # ... and at most this many pixels per view: the time per step grows with them (R1's
+    # 2000x1125 drone photos at /4 are 2.9x the 256x192 of 1024x768 photos)
+    max_train_pixels: int = 50_000
     sh_degree: int = 3  # reached a third of the way through the run, one degree at a time
     holdout_every: int = 8
     lambda_dssim: float = 0.2

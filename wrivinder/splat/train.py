@@ -69,7 +69,7 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     numba.set_num_threads(min(settings.threads, numba.config.NUMBA_NUM_THREADS))  # stay within the rule's threads
     rng = np.random.default_rng(settings.seed)
     rec = load_reconstruction(sparse_dir)
-    views = load_views(rec, images_dir, settings.downscale)
+    views = load_views(rec, images_dir, settings.downscale, settings.max_train_pixels)
     held_out = views[::settings.holdout_every] if settings.holdout_every > 0 and len(views) > 2 else []
     train = [v for v in views if v not in held_out]
     xyz, rgb = sparse_points(rec)

@@ -27,8 +27,17 @@ def load_reconstruction(sparse_dir) -> pycolmap.Reconstruction:
     return pycolmap.Reconstruction(sparse_dir)
 
 
-def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float) -> list[View]:
-    """Every registered photo, undistorted to a pinhole camera and shrunk by ``downscale``."""
+def training_size(width: int, height: int, downscale: float, max_pixels: int | None = None) -> tuple[int, int]:
+    """Photo size / ``downscale``, shrunk further (same aspect) to at most ``max_pixels``."""
+    factor = downscale
+    if max_pixels and (width / factor) * (height / factor) > max_pixels:
+        factor = (width * height / max_pixels) ** 0.5
+    return max(1, int(round(width / factor))), max(1, int(round(height / factor)))
+
+
+def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float, max_pixels: int | None = None) -> list[View]:
+    """Every registered photo, undistorted to a pinhole camera and shrunk by ``downscale``
+    (and to at most ``max_pixels``)."""
     options = pycolmap.UndistortCameraOptions()
     views = []
     for image_id in sorted(rec.reg_image_ids(), key=lambda i: rec.image(i).name):
@@ -41,7 +50,7 @@ def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float) -> li
         if not camera.is_undistorted():
             bitmap, camera = pycolmap.undistort_image(options, bitmap, camera)
         rgb = bitmap.to_array()
-        width, height = int(round(camera.width / downscale)), int(round(camera.height / downscale))
+        width, height = training_size(camera.width, camera.height, downscale, max_pixels)
         rgb = cv2.resize(rgb, (width, height), interpolation=cv2.INTER_AREA)
         K = np.array(camera.calibration_matrix(), np.float64)
         K[0] *= width / camera.width

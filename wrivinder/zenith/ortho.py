@@ -157,10 +157,23 @@ def _sample_view(view: OrthoView, points: np.ndarray, up: np.ndarray, min_sin: f
     idx, px = idx[visible], px[visible]
     if idx.size == 0:
         return colours, weights
-    sampled = cv2.remap(view.photo, px[:, 0].reshape(-1, 1), px[:, 1].reshape(-1, 1), cv2.INTER_LINEAR)
-    colours[idx] = sampled.reshape(-1, 3).astype(np.float32)
+    colours[idx] = remap_points(view.photo, px)
     weights[idx] = sin_elev[idx] ** 2
     return colours, weights
+
+
+REMAP_ROW = 4096  # cv2.remap wants maps under 32767 rows and columns
+
+
+def remap_points(photo: np.ndarray, px: np.ndarray) -> np.ndarray:
+    """Bilinear colours (n, 3) of ``photo`` at the (n, 2) float pixel positions ``px``, laid out
+    in rows of ``REMAP_ROW`` (a 1-column map of a large render exceeds cv2's limit)."""
+    n = len(px)
+    padded = np.zeros((-(-n // REMAP_ROW) * REMAP_ROW, 2), np.float32)
+    padded[:n] = px
+    grid = padded.reshape(-1, REMAP_ROW, 2)
+    sampled = cv2.remap(photo, grid[..., 0], grid[..., 1], cv2.INTER_LINEAR)
+    return sampled.reshape(-1, 3)[:n].astype(np.float32)
 
 
 def weighted_median(values: np.ndarray, weights: np.ndarray) -> np.ndarray:
