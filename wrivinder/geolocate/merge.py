@@ -33,7 +33,7 @@ import pandas as pd
 from ..errors import InputError
 from ..geodesy import geodesic_distance_m
 from ..io import read_json, write_json
-from ..scene import read_camera_table
+from ..metrics import load_predictions
 from .cameras import write_cameras_csv, write_cameras_geojson
 from .settings import MergeSettings
 
@@ -84,10 +84,7 @@ def _read_model(k: int, geolocate_json, cameras_csv) -> tuple[dict, pd.DataFrame
     report = read_json(geolocate_json)
     if "verdict" not in report or "confidence" not in report:
         raise InputError(geolocate_json, f"model {k}: no verdict/confidence; rerun the geolocate stage")
-    table = read_camera_table(cameras_csv)
-    for col in ("lat", "lon", "alt"):
-        table[col] = pd.to_numeric(table[col], errors="coerce").astype(float)
-    return report, table
+    return report, load_predictions(cameras_csv)
 
 
 def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_out, report_out,
