@@ -11,6 +11,8 @@ from PIL.TiffImagePlugin import IFDRational
 EXIF_IFD = 0x8769
 GPS_IFD = 0x8825
 TAG_MAKE, TAG_MODEL = 0x010F, 0x0110
+TAG_ORIENTATION = 0x0112
+TRANSPOSED_ORIENTATIONS = {5, 6, 7, 8}  # EXIF orientations that display the stored pixels turned by 90 degrees
 TAG_FOCAL_LENGTH = 0x920A
 TAG_FOCAL_35MM = 0xA405
 TAG_FOCAL_PLANE_XRES, TAG_FOCAL_PLANE_YRES, TAG_FOCAL_PLANE_UNIT = 0xA20E, 0xA20F, 0xA210
@@ -37,12 +39,22 @@ def _float(value):
         return None
 
 
+def read_orientation(path) -> int:
+    """EXIF Orientation (1 = stored upright, 6 = a phone held upright: turn 90 degrees clockwise)."""
+    with Image.open(path) as im:
+        value = im.getexif().get(TAG_ORIENTATION, 1)
+    return int(value) if value in range(1, 9) else 1
+
+
 def read_photo_info(path) -> PhotoInfo:
     """Focal length in pixels from EXIF, preferring the exact FocalLength/FocalPlaneResolution
-    pair over the integer 35 mm equivalent."""
+    pair over the integer 35 mm equivalent. The size is the photo as displayed (EXIF
+    orientation applied), as every stage reads it."""
     with Image.open(path) as im:
         width, height = im.size
         exif = im.getexif()
+    if exif.get(TAG_ORIENTATION) in TRANSPOSED_ORIENTATIONS:
+        width, height = height, width
     sub = exif.get_ifd(EXIF_IFD)
     make = str(exif.get(TAG_MAKE, "")).strip("\x00 ")
     model = str(exif.get(TAG_MODEL, "")).strip("\x00 ")

@@ -15,6 +15,7 @@ from ..errors import StageError
 from ..io import atomic_dir, write_json
 from ..scene import check_images
 from .features import extract
+from .upright import upright_folder
 from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
 from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
@@ -95,6 +96,7 @@ class SfmRun:
     pair_selection: str
     verified_pairs: int
     cross_pairs: list[dict]  # verified photo pairs across models (``models.cross_model_pairs``)
+    turned: list[str]  # photos turned upright from their EXIF orientation
     seconds: dict
 
 
@@ -107,7 +109,8 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     seconds = {}
     database = work / "database.db"
     t = time.perf_counter()
-    cameras = extract(database, images_dir, names, settings.camera_model, settings.max_image_size,
+    colmap_images, turned = upright_folder(images_dir, names, work / "upright")
+    cameras = extract(database, colmap_images, names, settings.camera_model, settings.max_image_size,
                       settings.max_num_features, settings.threads, settings.affine_shape)
     seconds["features"] = time.perf_counter() - t
     log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
@@ -122,7 +125,7 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
 
     t = time.perf_counter()
-    models = sorted(map_models(database, images_dir, work, settings).values(), key=lambda m: -m.num_reg_images())
+    models = sorted(map_models(database, colmap_images, work, settings).values(), key=lambda m: -m.num_reg_images())
     seconds["mapping"] = time.perf_counter() - t
     if not models:
         raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
@@ -130,7 +133,7 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
              seconds["mapping"])
     cross = cross_model_pairs(database, models)
-    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, cross, seconds)
+    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, cross, turned, seconds)
 
 
 def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels_out=None) -> dict:
@@ -168,7 +171,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels
               "min_model_images": settings.min_model_images,
               "images_in_geolocated_models": in_geolocated, "cross_model_pairs": run.cross_pairs,
               "pairs": run.pairs, "pair_selection": run.pair_selection, "verified_pairs": run.verified_pairs,
-              "cameras": run.cameras, "mapper": settings.mapper, "seconds": run.seconds,
+              "cameras": run.cameras, "exif_turned": run.turned, "mapper": settings.mapper, "seconds": run.seconds,
               "seconds_total": sum(run.seconds.values())}
     write_json(report_out, report)
     return report
