@@ -31,7 +31,8 @@ from wrivinder.dtm.stage import locate  # noqa: E402
 from wrivinder.metric.footprint import sat_per_zenith_px  # noqa: E402
 from wrivinder.io import read_json  # noqa: E402
 from wrivinder.placement import placement_error  # noqa: E402
-from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402
+from wrivinder.satellite import load_satellite  # noqa: E402
+from wrivinder.scene import load_ground_truth  # noqa: E402
 from wrivinder.splat.views import load_reconstruction  # noqa: E402
 from wrivinder.truth import true_placement  # noqa: E402
 from wrivinder.world2model import camera_centres  # noqa: E402

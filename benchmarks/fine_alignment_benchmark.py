@@ -55,7 +55,8 @@ from wrivinder.geolocate.stage import run_geolocate  # noqa: E402
 from wrivinder.io import read_json, write_json  # noqa: E402
 from wrivinder.metrics import geolocation_errors, load_predictions, load_scene_ground_truth  # noqa: E402
 from wrivinder.placement import Placement, placement_error, wrap_degrees  # noqa: E402
-from wrivinder.scene import load_ground_truth, load_satellite  # noqa: E402
+from wrivinder.satellite import load_satellite  # noqa: E402
+from wrivinder.scene import load_ground_truth  # noqa: E402
 from wrivinder.splat.views import load_reconstruction  # noqa: E402
 from wrivinder.truth import true_placement  # noqa: E402
 from wrivinder.world2model import camera_centres  # noqa: E402

@@ -30,7 +30,7 @@ from sfm_benchmark import machine, scene_dir  # noqa: E402
 from wrivinder.geodesy import LocalFrame  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.io import read_json  # noqa: E402
-from wrivinder.scene import load_satellite  # noqa: E402
+from wrivinder.satellite import load_satellite  # noqa: E402
 from wrivinder.splat.ply import read_ply  # noqa: E402
 from wrivinder.splat.rasterize import Camera, rasterize  # noqa: E402
 from wrivinder.splat.sh import sh_to_rgb  # noqa: E402

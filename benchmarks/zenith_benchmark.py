@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 from sfm_benchmark import machine, scene_dir  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.metric.scale import camera_height_prior, scale_from_camera_heights  # noqa: E402
-from wrivinder.scene import load_satellite  # noqa: E402
+from wrivinder.satellite import load_satellite  # noqa: E402
 from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
 from wrivinder.splat.views import camera_poses, sparse_points  # noqa: E402
 from wrivinder.world2model import camera_centres, world2model  # noqa: E402

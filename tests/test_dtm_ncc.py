@@ -90,3 +90,20 @@ def test_reduced_search_keeps_to_the_prior_window():
     best = find_peaks(reduced, 1.0, 1.0, (60, 40), 0, 20.0)[0]
     x, y = best.placement.centre_px
     assert 40 <= x <= 100 and 200 <= y <= 260 and not np.isfinite(reduced.best[~inside]).any()
+
+
+def test_ground_the_tile_masks_is_never_matched():
+    """A copy of the render lies under the tile's mask (alpha 0): unmasked it ties with the
+    true place; masked, only the true place wins, and placements mostly on the hole score -1."""
+    rgba = render_like(3)
+    truth = Placement((90.0, 100.0), 30.0, 1.0, (60, 40))
+    decoy = Placement((230.0, 220.0), 30.0, 1.0, (60, 40))
+    tile = paste(paste(textured_tile(1), rgba, truth), rgba, decoy)
+    valid = np.ones(tile.shape[:2], bool)
+    valid[170:, 170:] = False
+    maps = ncc_score_maps(tile, rgba, 1.0, [30.0], [1.0], "ncc", tile_valid=valid)
+    best = find_peaks(maps, 1.0, 1.0, (60, 40), 0, 20.0)[0]
+    assert placement_error(best.placement, truth, 1.0)["centre_error_m"] < 1.0
+    assert maps.scores[0, 0, 220, 230] == -1.0 and best.score > 0.9
+    unmasked = ncc_score_maps(tile, rgba, 1.0, [30.0], [1.0], "ncc")
+    assert unmasked.scores[0, 0, 220, 230] > 0.9  # the decoy: what a hole's pixels would do unmasked

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wrivinder.geolocate.fine import (compose, correction_between, refine_placement, satellite_patch,
-                                      score_placement, ZenithSide)
+                                      score_placement, warp_satellite, ZenithSide)
 from wrivinder.geolocate.settings import FineSettings
 from wrivinder.placement import Placement, placement_error
 
@@ -247,3 +247,15 @@ def test_satellite_patch_is_clipped_and_reexpressed(pair):
     assert patch.shape[0] < tile.shape[0] and patch.shape[1] < tile.shape[1]
     far = Placement((1000.0, 1000.0), 0.0, 0.5, (160, 160))
     assert satellite_patch(tile, far, 5)[0] is None
+
+
+def test_the_tiles_masked_ground_is_left_out_of_the_score(pair):
+    """A 4th channel marks the tile's ground: the pixels it masks are not scored."""
+    tile, render = pair
+    side = ZenithSide.build(render, TRUTH, FineSettings())
+    masked = np.dstack([tile, np.full(tile.shape[:2], 255, np.uint8)])
+    masked[:, :150, 3] = 0
+    _, valid_all = warp_satellite(tile, TRUTH, side)
+    _, valid_half = warp_satellite(masked, TRUTH, side)
+    assert valid_all.all() and 0.3 < valid_half.mean() < 0.7
+    assert score_placement(side, masked, TRUTH)["pixels"] < 0.7 * score_placement(side, tile, TRUTH)["pixels"]

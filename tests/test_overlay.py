@@ -13,7 +13,7 @@ from wrivinder.geodesy import GeoGrid, LocalFrame, WGS84, utm_crs
 from wrivinder.io import write_json
 from wrivinder.overlay import crop_box, draw_overlay, run_overlay
 from wrivinder.placement import Placement
-from wrivinder.scene import Satellite
+from wrivinder.satellite import Satellite
 
 LAT0, LON0 = 47.3769, 8.5417
 GSD, SIZE = 0.5, 200

@@ -10,7 +10,7 @@ from PIL import Image
 from rasterio.transform import from_origin
 
 from wrivinder.errors import InputError
-from wrivinder.scene import (check_images, load_ground_truth, load_satellite, validate_scene)
+from wrivinder.scene import check_images, load_ground_truth, validate_scene
 
 
 def _photos(folder, n, size=(64, 48)):
@@ -49,30 +49,6 @@ def test_corrupt_image_is_named(tmp_path):
         check_images(tmp_path / "images", 3)
 
 
-def test_geotiff_without_crs(tmp_path):
-    _tiff(tmp_path / "satellite.tif", crs=None)
-    with pytest.raises(InputError, match="no CRS"):
-        load_satellite(tmp_path / "satellite.tif")
-
-
-def test_geotiff_with_two_bands(tmp_path):
-    _tiff(tmp_path / "satellite.tif", bands=2)
-    with pytest.raises(InputError, match="2 bands"):
-        load_satellite(tmp_path / "satellite.tif")
-
-
-def test_not_a_geotiff(tmp_path):
-    (tmp_path / "satellite.tif").write_text("hello")
-    with pytest.raises(InputError, match="not a readable GeoTIFF"):
-        load_satellite(tmp_path / "satellite.tif")
-
-
-def test_single_band_is_replicated(tmp_path):
-    _tiff(tmp_path / "satellite.tif", bands=1)
-    sat = load_satellite(tmp_path / "satellite.tif")
-    assert sat.rgb.shape == (64, 64, 3) and sat.grid.crs.to_epsg() == 32616
-
-
 @pytest.mark.parametrize("csv, problem", [
     ("image,lat,lon\np0.jpg,1,2\n", "missing column"),
     ("image,lat,lon,alt\np0.jpg,95,2,0\n", "lat outside"),
@@ -105,16 +81,6 @@ def test_valid_synthetic_scene_passes(tiny_scene, tmp_path):
         validate_scene(broken, 3)
 
 
-def test_satellite_sample_reads_the_pixel_under_a_lonlat(tmp_path):
-    _tiff(tmp_path / "satellite.tif", size=200)
-    sat = load_satellite(tmp_path / "satellite.tif")
-    sat.rgb[120, 30] = (200, 10, 60)
-    lon, lat = sat.grid.pixel_to_lonlat([30.5, 5.5], [120.5, 5.5])  # the centres of (row 120, col 30) and (5, 5)
-    np.testing.assert_array_equal(sat.sample(lon, lat), [[200, 10, 60], [100, 100, 100]])
-    many = sat.sample(np.full(40000, lon[1]), np.full(40000, lat[1]))  # more points than cv2.remap takes at once
-    assert many.shape == (40000, 3) and (many == 100).all()
-
-
 def test_camera_height_comes_from_scene_yaml_else_none(tmp_path):
     _photos(tmp_path / "images", 3)
     assert validate_scene(tmp_path, 3, need_satellite=False)["camera_height"] is None
@@ -124,3 +90,14 @@ def test_camera_height_comes_from_scene_yaml_else_none(tmp_path):
     (tmp_path / "scene.yaml").write_text("camera_height_m: high\n")
     with pytest.raises(InputError, match="scene.yaml.*positive number"):
         validate_scene(tmp_path, 3, need_satellite=False)
+
+
+def test_photos_whose_gps_lies_off_the_tile_are_named(tmp_path):
+    from wrivinder.exif import GPS_IFD
+    _photos(tmp_path / "images", 3)
+    _tiff(tmp_path / "satellite.tif")  # near 39.0N 85.8W
+    assert validate_scene(tmp_path, 3)["photo_gps_off_tile"] == []  # no GPS: nothing to say
+    exif = Image.Exif()
+    exif.get_ifd(GPS_IFD).update({1: "N", 2: (55.0, 42.0, 0.0), 3: "E", 4: (13.0, 12.0, 0.0)})  # Lund
+    Image.fromarray(np.zeros((48, 64, 3), np.uint8)).save(tmp_path / "images" / "p1.jpg", exif=exif)
+    assert validate_scene(tmp_path, 3)["photo_gps_off_tile"] == ["p1.jpg"]

@@ -8,7 +8,7 @@ from PIL import Image
 
 from wrivinder.geodesy import LocalFrame
 from wrivinder.io import read_json
-from wrivinder.scene import load_satellite
+from wrivinder.satellite import load_satellite
 from wrivinder.synthetic.make_scene import make_scene
 from wrivinder.synthetic.settings import SyntheticSettings
 from wrivinder.synthetic.plan import plan_world

@@ -17,7 +17,7 @@ from .geodesy import geodesic_distance_m
 from .io import atomic_path, read_json
 from .metrics import load_predictions, load_scene_ground_truth
 from .placement import Placement
-from .scene import Satellite, load_satellite
+from .satellite import Satellite, load_satellite
 
 log = logging.getLogger(__name__)
 

@@ -1,27 +1,26 @@
 """The scene layout (input, never written to) and its validation.
 
     <root>/images/        ground photos (.jpg/.jpeg/.png)
-    <root>/satellite.tif  RGB(A) or single-band GeoTIFF with a CRS
+    <root>/satellite.tif  RGB(A) or single-band GeoTIFF with a CRS (wrivinder.satellite)
     <root>/cameras_gt.csv optional: image,lat,lon,alt
     <root>/scene.yaml     optional metadata
 Each check raises InputError naming the file and the problem.
 """
 
-import warnings
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import rasterio
 import yaml
 from PIL import Image, UnidentifiedImageError
-from rasterio.errors import NotGeoreferencedWarning, RasterioIOError
 
 from .errors import InputError
-from .exif import read_relative_altitude
-from .geodesy import GeoGrid
-from .sampling import sample_points
+from .exif import read_gps, read_relative_altitude
+from .satellite import TileInfo, inspect_satellite
+
+log = logging.getLogger(__name__)
 
 IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png"}
 GT_COLUMNS = ["image", "lat", "lon", "alt"]
@@ -78,59 +77,6 @@ def check_images(images_dir, min_images: int) -> list[str]:
     return names
 
 
-@dataclass
-class Satellite:
-    """An RGB satellite tile and its pixel grid."""
-
-    rgb: np.ndarray  # (H, W, 3) uint8
-    grid: GeoGrid
-    path: Path
-
-    def sample(self, lon, lat) -> np.ndarray:
-        """(N, 3) uint8 colours at WGS84 points, bilinear; black off the tile."""
-        col, row = self.grid.lonlat_to_pixel(np.ravel(lon), np.ravel(lat))
-        return sample_points(self.rgb, col - 0.5, row - 0.5)  # raster pixel centres sit at .5
-
-
-def _to_uint8(bands: np.ndarray, path) -> np.ndarray:
-    if bands.dtype == np.uint8:
-        return bands
-    finite = bands[np.isfinite(bands)] if np.issubdtype(bands.dtype, np.floating) else bands.ravel()
-    if finite.size == 0:
-        raise InputError(path, "satellite has no finite pixel values")
-    lo, hi = np.percentile(finite, [0.5, 99.5])
-    scaled = (np.nan_to_num(bands.astype(np.float64), nan=lo) - lo) / max(hi - lo, 1e-12)
-    return (np.clip(scaled, 0, 1) * 255 + 0.5).astype(np.uint8)
-
-
-def load_satellite(path) -> Satellite:
-    """Read a GeoTIFF: it must have a CRS and 3+ bands (RGB first) or 1 band (replicated)."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(path, f"satellite tile not found. {LAYOUT_HELP}")
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", NotGeoreferencedWarning)
-            with rasterio.open(path) as ds:
-                if ds.crs is None:
-                    raise InputError(path, "GeoTIFF has no CRS: the tile must be geo-registered "
-                                           "(e.g. EPSG:3857 for ESRI tiles, a UTM zone for NAIP)")
-                if ds.transform.is_identity:
-                    raise InputError(path, "GeoTIFF has no geotransform (pixel-to-CRS mapping)")
-                if ds.count == 2 or ds.count == 0:
-                    raise InputError(path, f"GeoTIFF has {ds.count} bands; expected RGB(A) (3+) or 1 band")
-                bands = ds.read([1, 2, 3] if ds.count >= 3 else [1])
-                grid = GeoGrid(ds.transform, ds.crs, ds.width, ds.height)
-    except RasterioIOError as err:
-        raise InputError(path, f"not a readable GeoTIFF ({err})") from err
-    rgb = np.moveaxis(_to_uint8(bands, path), 0, -1)
-    if rgb.shape[2] == 1:
-        rgb = np.repeat(rgb, 3, axis=2)
-    if min(rgb.shape[:2]) < 32:
-        raise InputError(path, f"satellite tile is only {rgb.shape[1]}x{rgb.shape[0]} px")
-    return Satellite(np.ascontiguousarray(rgb), grid, path)
-
-
 def read_camera_table(path) -> pd.DataFrame:
     """A CSV of image,lat,lon,alt rows (ground truth or predictions), columns checked, names as text."""
     path = Path(path)
@@ -169,12 +115,12 @@ def load_ground_truth(path, image_names) -> pd.DataFrame:
     return table.reset_index(drop=True)
 
 
-def check_coverage(satellite: Satellite, ground_truth: pd.DataFrame) -> None:
+def check_coverage(tile: TileInfo, ground_truth: pd.DataFrame) -> None:
     """Ground-truth cameras must fall on the tile, else no placement can be right."""
-    inside = satellite.grid.bounds_lonlat_contains(ground_truth["lon"].to_numpy(), ground_truth["lat"].to_numpy())
+    inside = tile.grid.bounds_lonlat_contains(ground_truth["lon"].to_numpy(), ground_truth["lat"].to_numpy())
     if not inside.all():
         outside = ground_truth.loc[~inside, "image"].tolist()
-        raise InputError(satellite.path, f"tile does not cover the scene: {len(outside)} of {len(inside)} "
+        raise InputError(tile.path, f"tile does not cover the scene: {len(outside)} of {len(inside)} "
                                          f"ground-truth cameras lie outside it (e.g. {outside[:3]})")
 
 
@@ -217,9 +163,26 @@ def validate_scene(root, min_images: int, need_satellite: bool = True) -> dict:
     summary["ground_truth_rows"] = 0 if gt is None else len(gt)
     summary["satellite"] = layout.satellite.exists()
     if need_satellite or summary["satellite"]:
-        sat = load_satellite(layout.satellite)
-        summary.update(crs=sat.grid.crs.to_string(), satellite_px=[sat.grid.width, sat.grid.height],
-                       gsd_m=list(sat.grid.ground_sampling_distance_m()))
+        if not layout.satellite.is_file():
+            raise InputError(layout.satellite, f"satellite tile not found. {LAYOUT_HELP}")
+        tile = inspect_satellite(layout.satellite)
+        summary.update(tile.summary())
         if gt is not None:
-            check_coverage(sat, gt)
+            check_coverage(tile, gt)
+        summary["photo_gps_off_tile"] = photos_gps_off_tile(tile, layout.images_dir, names)
     return summary
+
+
+def photos_gps_off_tile(tile: TileInfo, images_dir, names) -> list[str]:
+    """Photos whose EXIF GPS lies off the tile: a warning only, as the pipeline never uses
+    that GPS (a tile of the wrong place is the likely cause)."""
+    fixes = {name: read_gps(Path(images_dir) / name) for name in names}
+    fixes = {name: fix for name, fix in fixes.items() if fix is not None}
+    if not fixes:
+        return []
+    lat, lon = (np.array([fix[i] for fix in fixes.values()]) for i in (0, 1))
+    off = [name for name, inside in zip(fixes, tile.grid.bounds_lonlat_contains(lon, lat)) if not inside]
+    if off:
+        log.warning("%s: %d of %d photos with EXIF GPS were taken off this tile (e.g. %s); is it the right "
+                    "tile? (the GPS is not used)", tile.path, len(off), len(fixes), ", ".join(off[:3]))
+    return off

@@ -30,6 +30,14 @@ def resample_tile(rgb: np.ndarray, factor: float) -> np.ndarray:
     return cv2.resize(img, size, interpolation=cv2.INTER_AREA if factor < 1 else cv2.INTER_LINEAR)
 
 
+def fill_off_ground(tile: np.ndarray, valid: np.ndarray | None) -> np.ndarray:
+    """The tile with its holes (alpha 0, nodata) in its mean ground colour: flat, so they hold
+    no structure to match."""
+    if valid is None:
+        return tile
+    return np.where(valid[..., None], tile, tile[valid].mean(0).astype(tile.dtype))
+
+
 def fill_holes(rgb: np.ndarray, mask: np.ndarray, sigma: float = 4.0) -> np.ndarray:
     """Normalised convolution: colours under the mask spread into the holes, so edges of the
     mask do not read as image edges."""

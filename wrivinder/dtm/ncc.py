@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 
 from ..colour import chroma_share
-from .images import erode, gradient_magnitude, grey, warp_template
+from .images import erode, fill_off_ground, gradient_magnitude, grey, warp_template
 from .scores import ReducedScores, ScoreMaps
 
 MODES = {"ncc": ("chroma",), "ncc_intensity": ("intensity",), "ncc_gradient": ("gradient",),
@@ -27,11 +27,16 @@ def _match(image, template, mask) -> np.ndarray:
     return np.where(np.isfinite(res), np.clip(res, -1, 1), -1).astype(np.float32)
 
 
+def _masked_ncc_like(res, pad, tile_shape, template_shape) -> np.ndarray:
+    """The part of a padded-image match result whose template centres lie on the tile."""
+    h, w = template_shape[:2]
+    y0, x0 = pad - h // 2, pad - w // 2
+    return res[y0:y0 + tile_shape[0] + 1, x0:x0 + tile_shape[1] + 1]
+
+
 def _masked_ncc(image_padded, pad, tile_shape, template, mask) -> np.ndarray:
     """Score for every centre (integer continuous coordinate 0..W, 0..H) of the tile."""
-    h, w = template.shape[:2]
-    y0, x0 = pad - h // 2, pad - w // 2
-    return _match(image_padded, template, mask)[y0:y0 + tile_shape[0] + 1, x0:x0 + tile_shape[1] + 1]
+    return _masked_ncc_like(_match(image_padded, template, mask), pad, tile_shape, template.shape)
 
 
 def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int) -> np.ndarray:
@@ -50,6 +55,15 @@ def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int
     return out
 
 
+MIN_TILE_COVER = 0.5  # placements whose render falls less than this on the tile's ground score -1
+
+
+def _tile_cover(valid_padded, pad, tile_shape, mask) -> np.ndarray:
+    """Share of the template's mask that lands on the tile's ground, for every centre."""
+    return _masked_ncc_like(cv2.matchTemplate(valid_padded, mask.astype(np.float32), cv2.TM_CCORR)
+                            / max(float(mask.sum()), 1.0), pad, tile_shape, mask.shape)
+
+
 def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
     """Weight of each channel in the score: a fixed backend's modes alike, or for ``ncc_auto``
     chroma by the colour the render holds (:func:`~wrivinder.colour.chroma_share`) and the
@@ -61,20 +75,34 @@ def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
 
 
 class NccSearch:
-    """Masked NCC of one render's turned and scaled templates against the tile, map by map."""
+    """Masked NCC of one render's turned and scaled templates against the tile, map by map.
+
+    ``tile_valid`` ((H, W) bool, or None for all): the tile's ground pixels. Where it has
+    holes (alpha 0, nodata), they are filled with the mean ground colour, and each score is
+    weighted by the share of the render that lands on ground (-1 below ``MIN_TILE_COVER``),
+    so a hole never matches the render's own dark or flat parts."""
 
     def __init__(self, tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
-                 weights: dict):
+                 weights: dict, tile_valid: np.ndarray | None = None):
         self.weights = weights
         self.rotations_deg = np.asarray(rotations_deg, float)
         self.scale_factors = np.asarray(scale_factors, float)
         self.templates = [[warp_template(zenith_rgba, r, base_scale * f) for r in rotations_deg]
                           for f in scale_factors]
         self.pad = max(max(t.mask.shape) for row in self.templates for t in row) // 2 + 1
+        tile = fill_off_ground(tile, tile_valid)
         fill = [float(v) for v in tile.reshape(-1, 3).mean(0)]
         padded = cv2.copyMakeBorder(tile, *(4 * [self.pad]), cv2.BORDER_CONSTANT, value=fill)
         self.images = {m: _structure(padded, m) for m in weights}
         self.tile_shape = tile.shape[:2]
+        self.valid_padded = None if tile_valid is None else cv2.copyMakeBorder(
+            tile_valid.astype(np.float32), *(4 * [self.pad]), cv2.BORDER_CONSTANT, value=0.0)
+
+    def _weighted_by_cover(self, score: np.ndarray, si: int, ri: int, cover_of) -> np.ndarray:
+        if self.valid_padded is None:
+            return score
+        cover = cover_of(self.templates[si][ri].mask)
+        return np.where(cover >= MIN_TILE_COVER, score * cover, -1.0).astype(np.float32)
 
     @property
     def map_shape(self) -> tuple[int, int]:
@@ -91,12 +119,24 @@ class NccSearch:
         out = np.zeros(self.map_shape, np.float32)
         for m, w in self.weights.items():
             out += w * _masked_ncc(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m))
-        return out
+        return self._weighted_by_cover(out, si, ri,
+                                       lambda mask: _tile_cover(self.valid_padded, self.pad, self.tile_shape, mask))
 
     def score_near(self, si: int, ri: int, y: int, x: int) -> np.ndarray:
         out = np.zeros((3, 3), np.float32)
         for m, w in self.weights.items():
             out += w * _masked_ncc_at(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m), y, x)
+        return self._weighted_by_cover(out, si, ri, lambda mask: self._cover_near(mask, y, x))
+
+    def _cover_near(self, mask, y: int, x: int) -> np.ndarray:
+        """The tile cover of the 3 x 3 centres around (y, x)."""
+        h, w = mask.shape
+        top, left = self.pad - h // 2 + y - 1, self.pad - w // 2 + x - 1
+        out = np.zeros((3, 3), np.float32)
+        window = self.valid_padded[max(top, 0):top + h + 2, max(left, 0):left + w + 2]
+        if window.shape[0] < h + 2 or window.shape[1] < w + 2 or top < 0 or left < 0:
+            return out
+        out[:] = cv2.matchTemplate(window, mask.astype(np.float32), cv2.TM_CCORR) / max(float(mask.sum()), 1.0)
         return out
 
     def neighbourhood(self, s: int, r: int, y: int, x: int, inside=None) -> np.ndarray:
@@ -119,12 +159,13 @@ class NccSearch:
 
 
 def ncc_score_maps(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
-                   backend: str = "ncc", progress=None, weights: dict | None = None) -> ScoreMaps:
+                   backend: str = "ncc", progress=None, weights: dict | None = None,
+                   tile_valid: np.ndarray | None = None) -> ScoreMaps:
     """Every score map kept. ``tile``: (H, W, 3) float32 at the working resolution;
     ``base_scale``: working pixels per zenith pixel. The channels' scores are averaged with
     ``weights`` (mode -> weight; default: :func:`channel_weights` of the backend)."""
     search = NccSearch(tile, zenith_rgba, base_scale, rotations_deg, scale_factors,
-                       channel_weights(backend, zenith_rgba) if weights is None else weights)
+                       channel_weights(backend, zenith_rgba) if weights is None else weights, tile_valid)
     S, R = len(search.scale_factors), len(search.rotations_deg)
     scores = np.zeros((S, R) + search.map_shape, np.float32)
     for si in range(S):
@@ -136,12 +177,13 @@ def ncc_score_maps(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float,
 
 
 def ncc_reduced_search(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
-                       pooler, inside=None, backend: str = "ncc", progress=None) -> ReducedScores:
+                       pooler, inside=None, backend: str = "ncc", progress=None,
+                       tile_valid: np.ndarray | None = None) -> ReducedScores:
     """The same search in memory that grows with the tile, not with rotations x scales:
     each map is folded into the best-so-far, pooled into the heatmap and dropped; a peak's
     neighbourhood is recomputed when asked for. ``inside``: (H+1, W+1) bool window (prior)."""
     search = NccSearch(tile, zenith_rgba, base_scale, rotations_deg, scale_factors,
-                       channel_weights(backend, zenith_rgba))
+                       channel_weights(backend, zenith_rgba), tile_valid)
     S, R = len(search.scale_factors), len(search.rotations_deg)
     best = np.full(search.map_shape, -np.inf, np.float32)
     arg = np.zeros(search.map_shape, np.int32)

@@ -13,9 +13,9 @@ from ..errors import StageError
 from ..io import atomic_path, read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
 from ..placement import Placement, placement_error
-from ..scene import load_satellite
+from ..satellite import load_satellite
 from ..zenith.png import read_rgba_png
-from .images import resample_tile
+from .images import fill_off_ground, resample_tile
 from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks
@@ -34,7 +34,8 @@ def heatmap_stride(sat_shape, maps: int, settings: DtmSettings) -> int:
     return max(settings.heatmap_stride_px, int(np.ceil(np.sqrt(sat_shape[0] * sat_shape[1] / cells))))
 
 
-def score_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress):
+def score_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress,
+               tile_valid=None):
     """Every map kept, or for an NCC search whose maps would pass ``max_score_mb``, reduced as they come."""
     backend = settings.backend
     if backend in MODES:
@@ -43,18 +44,22 @@ def score_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, setti
             log.info("dtm: %.0f MB of score maps; reduced as they are computed (max_score_mb %d)", volume_mb,
                      settings.max_score_mb)
             return ncc_reduced_search(tile, rgba, base_scale, rotations, factors, pooler, inside, backend,
-                                      progress), {"reduced_search": True}
-        return ncc_score_maps(tile, rgba, base_scale, rotations, factors, backend, progress), {}
+                                      progress, tile_valid), {"reduced_search": True}
+        return ncc_score_maps(tile, rgba, base_scale, rotations, factors, backend, progress,
+                              tile_valid=tile_valid), {}
     if backend == "dtm":
         from .matcher import dtm_score_maps  # torch only when the learned matcher runs
         return dtm_score_maps(tile, rgba, base_scale, rotations, factors, settings, progress)
     raise ValueError(f"unknown dtm backend {backend!r}")
 
 
-def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: DtmSettings):
-    """Score maps and peaks of one render on one tile (satellite pixels in the peaks)."""
+def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: DtmSettings, sat_valid=None):
+    """Score maps and peaks of one render on one tile (satellite pixels in the peaks);
+    ``sat_valid``: the tile's ground mask (None: every pixel)."""
     work_per_sat = sat_gsd_m / settings.work_gsd_m
     tile = resample_tile(sat_rgb, work_per_sat)
+    tile_valid = None if sat_valid is None else resample_tile(sat_valid.astype(np.uint8) * 255, work_per_sat) > 0.5
+    tile = fill_off_ground(tile, tile_valid)
     rotations, orientation = None, {"used": False}
     if settings.rotation_prior == "manhattan":
         rotations, orientation = manhattan_rotations(rgba[..., :3].astype(np.float32) / 255,
@@ -71,7 +76,7 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
               mininterval=5, disable=None) as progress:
         maps, training = score_maps(tile, rgba, sat_per_zen * work_per_sat, rotations, factors,
                                     Pooler(map_shape, 1.0, work_per_sat, sat_rgb.shape[:2], stride), inside,
-                                    settings, progress)
+                                    settings, progress, tile_valid)
     searched = apply_prior(maps, grid, work_per_sat, settings.prior) if isinstance(maps, ScoreMaps) \
         else int(np.isfinite(maps.best).sum())
     radius = 0.5 * min(rgba.shape[:2]) * sat_per_zen * work_per_sat
@@ -82,7 +87,7 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
 
 def _source_result(name, rgba, sat, gsd, sat_per_zen, settings: DtmSettings) -> dict:
     """One render searched: its peaks (satellite pixels), pooled heatmap and report."""
-    maps, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
+    maps, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings, sat.valid)
     heat = pooled_heatmap(maps, info["work_per_sat_px"], sat.rgb.shape[:2], info["heatmap_stride_px"])
     best = peaks[0]
     others = [{**p.as_dict(), "distance_m": float(np.hypot(*np.subtract(p.placement.centre_px,

@@ -169,7 +169,8 @@ class ZenithSide:
 
 def warp_satellite(sat_rgb: np.ndarray, placement: Placement, side: ZenithSide, pad: int = 0):
     """The satellite seen in the working frame under ``placement`` (with ``pad`` extra working
-    pixels on every side): float32 RGB in [0, 1] and a validity mask (on the tile)."""
+    pixels on every side): float32 RGB in [0, 1] and a validity mask (on the tile, and on its
+    ground where ``sat_rgb`` has a 4th channel marking it, as :meth:`Satellite.rgba` gives)."""
     h, w = side.shape
     f = side.factor
     M = placement.matrix()
@@ -179,9 +180,12 @@ def warp_satellite(sat_rgb: np.ndarray, placement: Placement, side: ZenithSide, 
     Mi = index_matrix(np.column_stack([A, t]))
     size = (w + 2 * pad, h + 2 * pad)
     src = sat_rgb.astype(np.float32) / 255 if sat_rgb.dtype == np.uint8 else sat_rgb
+    ground = np.ones(src.shape[:2], np.float32)
+    if src.shape[2] == 4:
+        src, ground = np.ascontiguousarray(src[..., :3]), np.ascontiguousarray(src[..., 3])
     out = cv2.warpAffine(src, Mi, size, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
                          borderMode=cv2.BORDER_REPLICATE)
-    valid = cv2.warpAffine(np.ones(src.shape[:2], np.float32), Mi, size,
+    valid = cv2.warpAffine(ground, Mi, size,
                            flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_CONSTANT) > 0.99
     return out, valid
 

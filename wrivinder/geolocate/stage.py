@@ -17,7 +17,7 @@ from ..errors import InputError, StageError
 from ..io import read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
 from ..placement import Placement
-from ..scene import load_satellite
+from ..satellite import load_satellite
 from ..splat.ply import read_ply
 from ..splat.views import load_reconstruction, sparse_points
 from ..world2model import camera_centres
@@ -70,7 +70,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
         if "W_px" in footprint else None
     matcher = KeypointMatcher(settings.fine.learned_weights) \
         if settings.fine.backend == "learned" and settings.fine.learned_weights else None
-    ranked = refine_candidates(candidates, images, sat.rgb, settings.fine, gsd, footprint_scale, matcher)
+    ranked = refine_candidates(candidates, images, sat.rgba(), settings.fine, gsd, footprint_scale, matcher)
     scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
     chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict)
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
