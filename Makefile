@@ -1,5 +1,5 @@
 # The two commands a newcomer needs:  `make demo`  and  `make test`.
-# Both create .venv (Python 3.11) and install what is missing, once.
+# Both create .venv (Python 3.11) and install what is missing, once; `make test` lints the workflow first.
 VENV   ?= .venv
 PYTHON ?= python3
 CORES  ?= 2
@@ -21,6 +21,7 @@ demo: $(STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) --profile profiles/local demo
 
 test: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
 	PATH=$(abspath $(BIN)):$$PATH python -m pytest -q
 
 lint: $(STAMP)

@@ -15,6 +15,7 @@ report: "report/workflow.rst"
 
 
 include: "rules/common.smk"
+include: "rules/inputs.smk"
 include: "rules/synthetic.smk"
 include: "rules/scene.smk"
 include: "rules/sfm.smk"

@@ -5,12 +5,14 @@ from snakemake.exceptions import WorkflowError
 
 from wrivinder import config as wcfg
 from wrivinder.errors import InputError
+from wrivinder.scene import list_images
 
 
 # {scene} is a scene, or one of its SfM models beside the largest: results/<scene>/models/<k>/
 # holds that model's stages (splat to geolocate) under the same rules. Rules that are per
-# scene only (scene check, SfM, the merge, metrics, overlay) constrain it to SCENE.
-SCENE = "[A-Za-z0-9_.-]+"
+# scene only (scene check, SfM, the merge, metrics, overlay) constrain it to SCENE: any
+# folder name (spaces and accents too), without a slash.
+SCENE = "[^/]+"
 
 
 wildcard_constraints:
@@ -34,13 +36,27 @@ def scene_root(run):
 
 
 def scene_images(wildcards):
+    """The scene's photo folder, for the scripts that read it (the inputs are scene_photos)."""
     return str(scene_root(wildcards.scene) / "images")
+
+
+def scene_photos(wildcards):
+    """Every photo as an input of its own: Snakemake notices a photo replaced in place only
+    through its file, never through the folder. A synthetic scene's photos are made by its
+    rule, whose output is the folder."""
+    root = scene_root(wildcards.scene)
+    if scene_of(wildcards.scene) in SYNTHETIC_SCENES:
+        return str(root / "images")
+    try:
+        return [str(root / "images" / name) for name in list_images(root / "images")]
+    except InputError as err:
+        raise WorkflowError(str(err)) from None
 
 
 def scene_files(wildcards):
     """The scene's inputs that exist (a synthetic scene's are all made by its rule)."""
     root = scene_root(wildcards.scene)
-    files = {"images": str(root / "images")}
+    files = {"images": scene_photos(wildcards)}
     for key, name in (("satellite", "satellite.tif"), ("ground_truth", "cameras_gt.csv"), ("metadata", "scene.yaml")):
         if scene_of(wildcards.scene) in SYNTHETIC_SCENES or (root / name).exists():
             files[key] = str(root / name)

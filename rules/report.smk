@@ -2,19 +2,6 @@
 from wrivinder.results_table import registry_entry_for_params
 
 
-def metrics_inputs(wildcards):
-    """What the scene has decides what is scored: a scene without a satellite tile (lund) has
-    no geolocation, only World2Model."""
-    files = scene_files(wildcards)
-    inputs = {"sfm": f"results/{wildcards.scene}/sfm.json", "sparse": f"results/{wildcards.scene}/sparse"}
-    if "satellite" in files:
-        inputs["cameras_gps"] = f"results/{wildcards.scene}/cameras_gps.csv"
-        inputs["models"] = f"results/{wildcards.scene}/models.json"
-    if "ground_truth" in files:
-        inputs["ground_truth"] = files["ground_truth"]
-    return inputs
-
-
 rule metrics:
     input:
         unpack(metrics_inputs),
@@ -38,19 +25,6 @@ rule metrics:
         stage_benchmark("metrics")
     script:
         "../workflow_scripts/metrics.py"
-
-
-def overlay_inputs(wildcards):
-    files = scene_files(wildcards)
-    if "satellite" not in files:
-        raise WorkflowError(f"scene '{wildcards.scene}' has no satellite.tif, so it has no geolocation and no "
-                            f"overlay (its metrics.json carries World2Model only)")
-    inputs = {"satellite": files["satellite"],
-              "cameras_gps": f"results/{wildcards.scene}/cameras_gps.csv",
-              "placement": f"results/{wildcards.scene}/models.json"}
-    if "ground_truth" in files:
-        inputs["ground_truth"] = files["ground_truth"]
-    return inputs
 
 
 rule overlay:

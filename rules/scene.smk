@@ -11,6 +11,8 @@ rule scene_check:
     params:
         min_images=config["sfm"]["min_images"],
         root=lambda w: str(scene_root(w.scene)),
+    conda:
+        "../envs/wrivinder.yaml"
     resources:
         mem_mb=2000,
         runtime=5,

@@ -4,7 +4,7 @@
 
 checkpoint sfm:
     input:
-        images=scene_images,
+        images=scene_photos,
         checked="results/{scene}/scene.json",
     output:
         sparse=directory("results/{scene}/sparse"),
@@ -13,6 +13,7 @@ checkpoint sfm:
     wildcard_constraints:
         scene=SCENE,
     params:
+        images_dir=scene_images,
         settings=wcfg.sfm_settings(config),
     conda:
         "../envs/wrivinder.yaml"
@@ -38,12 +39,9 @@ rule submodel:
         scene=SCENE,
         k="[0-9]+",
     localrule: True
+    conda:
+        "../envs/wrivinder.yaml"
+    log:
+        "results/{scene}/logs/submodel_{k}.log",
     shell:
-        "cp -r {input}/{wildcards.k} {output}"
-
-
-def geolocated_runs(wildcards):
-    """The run folders of every geolocated model of the scene: the largest's, then models/<k>."""
-    submodels = Path(checkpoints.sfm.get(scene=wildcards.scene).output.submodels)
-    indices = sorted(int(p.name) for p in submodels.iterdir() if p.is_dir() and p.name.isdigit())
-    return [f"results/{wildcards.scene}"] + [f"results/{wildcards.scene}/models/{k}" for k in indices]
+        "cp -r {input:q}/{wildcards.k} {output:q} 2> {log:q}"

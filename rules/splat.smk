@@ -4,11 +4,12 @@
 rule splat:
     input:
         sparse="results/{scene}/sparse",
-        images=scene_images,
+        images=scene_photos,
     output:
         ply="results/{scene}/splat.ply",
         report="results/{scene}/splat.json",
     params:
+        images_dir=scene_images,
         settings=wcfg.splat_settings(config),
     conda:
         "../envs/wrivinder.yaml"

@@ -1,16 +1,6 @@
 # Vertical, ground and the top-down view; then its metric scale and satellite footprint.
 
 
-def optional_satellite(wildcards):
-    return scene_files(wildcards).get("satellite", [])
-
-
-# The learned backends' extra inputs exist only when config selects them (with local
-# weights): otherwise these are empty and the default rules' inputs are as they always were.
-def segmentation_photos(wildcards):
-    return scene_images(wildcards) if wcfg.segmentation_needs_photos(config) else []
-
-
 rule ortho:
     """The photos' own ground pixels on the ground plane, in the zenith frame (true orthophoto)."""
     input:
@@ -18,11 +8,12 @@ rule ortho:
         splat="results/{scene}/splat.ply",
         splat_report="results/{scene}/splat.json",
         zenith="results/{scene}/zenith.json",
-        images=scene_images,
+        images=scene_photos,
     output:
         png="results/{scene}/zenith_ortho.png",
         report="results/{scene}/zenith_ortho.json",
     params:
+        images_dir=scene_images,
         settings=wcfg.ortho_settings(config),
     conda:
         "../envs/wrivinder.yaml"
@@ -38,14 +29,6 @@ rule ortho:
         "../workflow_scripts/ortho.py"
 
 
-def mono_depth_sparse(wildcards):
-    return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(config) else []
-
-
-def mono_depth_photos(wildcards):
-    return scene_images(wildcards) if wcfg.mono_depth_enabled(config) else []
-
-
 rule zenith:
     input:
         sparse="results/{scene}/sparse",
@@ -58,6 +41,7 @@ rule zenith:
         points_png="results/{scene}/zenith_points.png",
         report="results/{scene}/zenith.json",
     params:
+        images_dir=scene_images,
         settings=wcfg.zenith_settings(config),
     conda:
         "../envs/wrivinder.yaml"
@@ -84,6 +68,7 @@ rule metric:
     output:
         "results/{scene}/footprint.json",
     params:
+        images_dir=scene_images,
         settings=wcfg.metric_settings(config),
     conda:
         "../envs/wrivinder.yaml"

@@ -8,8 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from helpers import planned_jobs
+from PIL import Image
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"),
@@ -80,3 +82,24 @@ def test_every_geolocated_model_gets_its_own_stages_and_one_merge(tmp_path):
     assert jobs.pop("submodel") == 1 and jobs.pop("merge_models") == 1 and jobs.pop("metrics") == 1
     assert jobs == {stage: 2 for stage in ("splat", "ortho", "zenith", "metric", "dtm", "geolocate")}, jobs
     assert "results/synth_tiny/models/1/geolocate.json" in plan.stdout
+
+
+def test_any_folder_name_is_a_scene_and_a_replaced_photo_reruns_from_the_check(tmp_path, tiny_scene):
+    """A scene called 'Plaza Mayor ñ 2' runs; replacing one photo's bytes in place (same name)
+    reruns the scene check and SfM, as the photos are inputs one by one."""
+    name = "Plaza Mayor ñ 2"
+    scene = tmp_path / "scenes" / name
+    shutil.copytree(tiny_scene, scene)
+    config = ["--config", f"scenes_dir={tmp_path / 'scenes'}"]
+    checked = _run(["--cores", "1"] + config + ["--", f"results/{name}/scene.json"], tmp_path)
+    assert checked.returncode == 0, checked.stderr[-3000:]
+    plan = _run(["-n", "--cores", "1"] + config + ["--", f"results/{name}/sfm.json"], tmp_path)
+    assert plan.returncode == 0 and planned_jobs(plan.stdout) == {"sfm": 1}, plan.stdout[-2000:]
+    photo = sorted((scene / "images").iterdir())[0]
+    pixels = np.asarray(Image.open(photo)).copy()
+    pixels[:8, :8] = 255
+    Image.fromarray(pixels).save(photo, quality=90)  # same name, new bytes on disk
+    later = (tmp_path / "results" / name / "scene.json").stat().st_mtime + 5
+    os.utime(photo, (later, later))
+    plan = _run(["-n", "--cores", "1"] + config + ["--", f"results/{name}/sfm.json"], tmp_path)
+    assert planned_jobs(plan.stdout) == {"scene_check": 1, "sfm": 1}, plan.stdout[-2000:]

@@ -7,5 +7,6 @@ from wrivinder.zenith.settings import MetricSettings
 with logging_to(snakemake.log[0]):
     run_metric(snakemake.input.zenith, snakemake.input.zenith_png, snakemake.input.satellite or None,
                snakemake.output[0], MetricSettings(**snakemake.params.settings),
-               sparse_dir=snakemake.input.sparse or None, images_dir=snakemake.input.images or None,
+               sparse_dir=snakemake.input.sparse or None,
+               images_dir=snakemake.params.images_dir if snakemake.input.images else None,
                scene_json=snakemake.input.scene)

@@ -4,6 +4,6 @@ from wrivinder.logs import logging_to
 from wrivinder.zenith.ortho import run_ortho
 
 with logging_to(snakemake.log[0]):
-    run_ortho(snakemake.input.sparse, snakemake.input.images, snakemake.input.splat, snakemake.input.splat_report,
+    run_ortho(snakemake.input.sparse, snakemake.params.images_dir, snakemake.input.splat, snakemake.input.splat_report,
               snakemake.input.zenith, snakemake.output.png, snakemake.output.report,
               ortho_settings_from(snakemake.params.settings))

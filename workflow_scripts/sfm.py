@@ -5,5 +5,5 @@ from wrivinder.sfm.settings import SfmSettings
 
 with logging_to(snakemake.log[0]):
     settings = SfmSettings(**{**snakemake.params.settings, "threads": snakemake.threads})
-    run_sfm(snakemake.input.images, snakemake.output.sparse, snakemake.output.report, settings,
+    run_sfm(snakemake.params.images_dir, snakemake.output.sparse, snakemake.output.report, settings,
             snakemake.output.submodels)

@@ -7,5 +7,6 @@ from wrivinder.zenith.stage import run_zenith
 with logging_to(snakemake.log[0]):
     run_zenith(snakemake.input.sparse, snakemake.input.splat, snakemake.input.satellite or None,
                snakemake.output.png, snakemake.output.points_png, snakemake.output.report,
-               zenith_settings_from(snakemake.params.settings), images_dir=snakemake.input.images or None,
+               zenith_settings_from(snakemake.params.settings),
+               images_dir=snakemake.params.images_dir if snakemake.input.images else None,
                scene_json=snakemake.input.scene)
