@@ -25,3 +25,17 @@ def test_other_errors_keep_their_traceback(tmp_path):
         with logging_to(tmp_path / "stage.log"):
             1 / 0
     assert "ZeroDivisionError" in (tmp_path / "stage.log").read_text()
+
+
+def test_the_terminal_gets_the_stage_start_end_and_progress_only(tmp_path, capfd):
+    from wrivinder.progress import Progress
+
+    path = tmp_path / "results" / "R1" / "logs" / "splat.log"
+    with logging_to(path) as log:
+        log.info("a detail for the log file only")
+        with Progress("splat training", total=2, unit="steps", every_s=0.0) as bar:
+            bar.update(1)
+    err = capfd.readouterr().err
+    assert "[R1 splat] started (log: " in err and "[R1 splat] done in" in err
+    assert "[R1 splat] splat training: 1/2 steps (50%)" in err and "a detail" not in err
+    assert "a detail for the log file only" in path.read_text() and "splat training: started" in path.read_text()

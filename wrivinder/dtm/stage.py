@@ -7,12 +7,12 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from tqdm import tqdm
 
 from ..errors import StageError
 from ..io import atomic_path, read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
 from ..placement import Placement, placement_error
+from ..progress import Progress
 from ..satellite import load_satellite
 from ..zenith.png import read_rgba_png
 from .images import fill_off_ground, resample_tile
@@ -72,8 +72,7 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
     map_shape = (tile.shape[0] + 1, tile.shape[1] + 1)  # the NCC grid: every working pixel corner
     stride = heatmap_stride(sat_rgb.shape[:2], len(rotations) * len(factors), settings)
     inside = prior_mask(map_shape, 1.0, grid, work_per_sat, settings.prior)
-    with tqdm(total=len(rotations) * len(factors), desc=f"dtm {settings.backend}", unit="template",
-              mininterval=5, disable=None) as progress:
+    with Progress(f"placement search ({settings.backend})", len(rotations) * len(factors), "templates") as progress:
         maps, training = score_maps(tile, rgba, sat_per_zen * work_per_sat, rotations, factors,
                                     Pooler(map_shape, 1.0, work_per_sat, sat_rgb.shape[:2], stride), inside,
                                     settings, progress, tile_valid)

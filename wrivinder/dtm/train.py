@@ -6,8 +6,8 @@ import time
 import numpy as np
 import torch
 import torch.nn.functional as F
-from tqdm import tqdm
 
+from ..progress import Progress
 from .network import TemplateMatcher
 from .pairs import PairBatch, PairSampler
 
@@ -41,15 +41,15 @@ def train_matcher(model: TemplateMatcher, sampler: PairSampler, steps: int, batc
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, max(steps, 1))
     model.train()
     losses, t0 = [], time.perf_counter()
-    with tqdm(range(steps), desc="dtm train", unit="step", mininterval=5, disable=None) as bar:
-        for _ in bar:
+    with Progress("matcher training", steps, "steps") as bar:
+        for _ in range(steps):
             loss = pair_loss(model, sampler.batch(rng, batch))
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
             schedule.step()
             losses.append(float(loss.detach()))
-            bar.set_postfix(loss=f"{np.mean(losses[-10:]):.4f}")
+            bar.update(1, f"loss {np.mean(losses[-10:]):.4f}")
     model.eval()
     tail = max(1, steps // 10)
     summary = {"steps": steps, "batch": batch, "loss_first": float(np.mean(losses[:tail])) if losses else None,

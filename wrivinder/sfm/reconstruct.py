@@ -13,11 +13,12 @@ import pycolmap
 
 from ..errors import StageError
 from ..io import atomic_dir, write_json
+from ..progress import Progress
 from ..scene import check_images
 from .features import extract
-from .upright import upright_folder
 from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
+from .upright import upright_folder
 from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
 
 log = logging.getLogger(__name__)
@@ -110,14 +111,16 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     database = work / "database.db"
     t = time.perf_counter()
     colmap_images, turned = upright_folder(images_dir, names, work / "upright")
-    cameras = extract(database, colmap_images, names, settings.camera_model, settings.max_image_size,
-                      settings.max_num_features, settings.threads, settings.affine_shape)
+    with Progress(f"sfm features of {len(names)} photos"):
+        cameras = extract(database, colmap_images, names, settings.camera_model, settings.max_image_size,
+                          settings.max_num_features, settings.threads, settings.affine_shape)
     seconds["features"] = time.perf_counter() - t
     log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
 
     t = time.perf_counter()
     pairs, pair_method = select_pairs(names, database, settings, rng)
-    match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive", settings.seed)
+    with Progress(f"sfm matching of {len(pairs)} pairs ({pair_method})"):
+        match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive", settings.seed)
     db = pycolmap.Database.open(str(database))
     verified = db.num_verified_image_pairs()
     db.close()
@@ -125,7 +128,9 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
 
     t = time.perf_counter()
-    models = sorted(map_models(database, colmap_images, work, settings).values(), key=lambda m: -m.num_reg_images())
+    with Progress(f"sfm mapping ({settings.mapper})"):
+        models = sorted(map_models(database, colmap_images, work, settings).values(),
+                        key=lambda m: -m.num_reg_images())
     seconds["mapping"] = time.perf_counter() - t
     if not models:
         raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "

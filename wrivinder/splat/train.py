@@ -15,10 +15,10 @@ import numba
 import numpy as np
 import torch
 from scipy.spatial import cKDTree
-from tqdm import tqdm
 
 from ..errors import StageError
 from ..io import write_json
+from ..progress import Progress
 from .losses import psnr, ssim, training_loss
 from .ply import GaussianCloud, write_ply
 from .rasterize import rasterize
@@ -90,23 +90,21 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     log.info("splat: %d train / %d held-out views at %dx%d, %d initial Gaussians, extent %.3f",
              len(train), len(held_out), views[0].camera.width, views[0].camera.height, len(xyz), extent)
     order = []
-    bar = tqdm(range(1, settings.iterations + 1), desc="splat", mininterval=5)
-    for step in bar:
-        if not order:
-            order = list(rng.permutation(len(train)))
-        view = train[order.pop()]
-        degree = min(settings.sh_degree, step // degree_every)
-        means_group["lr"] = rates["means"] * 0.01 ** (step / settings.iterations)
-        rgb, alpha, depth, meta = render_view(params, background, view, degree)
-        loss = training_loss(rgb, view.image, settings.lambda_dssim)
-        strategy.step_pre_backward(meta)
-        optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        optimizer.step()
-        strategy.step_post_backward(params, optimizer, meta, step, view.camera.width, view.camera.height)
-        if step % 50 == 0:
-            bar.set_postfix(loss=f"{loss.item():.4f}", psnr=f"{psnr(rgb.detach(), view.image):.2f}",
-                            n=len(params["means"]))
+    with Progress("splat training", settings.iterations, "steps") as bar:
+        for step in range(1, settings.iterations + 1):
+            if not order:
+                order = list(rng.permutation(len(train)))
+            view = train[order.pop()]
+            degree = min(settings.sh_degree, step // degree_every)
+            means_group["lr"] = rates["means"] * 0.01 ** (step / settings.iterations)
+            rgb, alpha, depth, meta = render_view(params, background, view, degree)
+            loss = training_loss(rgb, view.image, settings.lambda_dssim)
+            strategy.step_pre_backward(meta)
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            optimizer.step()
+            strategy.step_post_backward(params, optimizer, meta, step, view.camera.width, view.camera.height)
+            bar.update(1, f"loss {loss.item():.4f}, {len(params['means'])} Gaussians" if step % 50 == 0 else "")
     seconds = time.perf_counter() - t0
     degree = min(settings.sh_degree, settings.iterations // degree_every)
     report = {"iterations": settings.iterations, "gaussians": len(params["means"]), "initial_gaussians": len(xyz),
