@@ -113,7 +113,7 @@ geolocate:
   nearest_splat_px: 2.0        # ... within this many zenith pixels (3-D distance)
   ransac_max_error_m: 0.5      # inlier threshold of the model -> world similarity
   max_up_error_deg: 2.0        # the fit must keep the zenith vertical as local up
-  ground_altitude_m: 0.0       # the satellite has no heights: alt = height above ground + this
+  ground_altitude_m: null      # the ground's ellipsoidal altitude (m): alt = height above ground + this; null: blank
   fine:
     backend: dense             # dense (score search) | ecc | features (SIFT) | learned | none
     fallback: dense            # runs when backend: learned is given no weights

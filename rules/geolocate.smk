@@ -16,6 +16,7 @@ rule geolocate:
     output:
         cameras="results/{scene}/cameras_model.csv",
         report="results/{scene}/geolocate.json",
+        zenith_geo="results/{scene}/zenith_geo.tif",
     params:
         settings=wcfg.geolocate_settings(config),
     conda:

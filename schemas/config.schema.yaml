@@ -160,7 +160,7 @@ properties:
       nearest_splat_px: {type: number, exclusiveMinimum: 0}
       ransac_max_error_m: {type: number, exclusiveMinimum: 0}
       max_up_error_deg: {type: number, exclusiveMinimum: 0, maximum: 90}
-      ground_altitude_m: {type: number}
+      ground_altitude_m: {type: [number, "null"]}
       fine:
         type: object
         additionalProperties: false

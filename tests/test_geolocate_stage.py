@@ -173,3 +173,29 @@ def test_settings_come_from_config(config):
     assert settings.ransac_max_error_m == config["geolocate"]["ransac_max_error_m"]
     assert isinstance(settings.fine, FineSettings) and values["fine"]["max_shift_m"] == settings.fine.max_shift_m
     assert geolocate_settings_from(geolocate_settings({"seed": 3})) == GeolocateSettings(seed=3)  # defaults
+
+
+def test_the_placed_render_lies_on_the_tile_as_a_geotiff(scene, tmp_path):
+    """zenith_geo.tif, opened as QGIS would (rasterio): the tile's CRS and pixel grid, an alpha
+    band, and its colours on the tile's own pixels: no shift against the tile (the render was
+    cut from it through the true placement)."""
+    d, truth, _ = scene
+    settings = GeolocateSettings(fine=FineSettings(backend="none"), ground_altitude_m=GROUND_ALT)
+    report = run_geolocate(_dtm(d, truth), {"splat": d / "zenith.png"}, d / "zenith.json", d / "footprint.json",
+                           d / "sparse", d / "splat.ply", d / "satellite.tif", tmp_path / "cameras_model.csv",
+                           tmp_path / "geolocate.json", settings, zenith_geo_tif=tmp_path / "zenith_geo.tif")
+    with rasterio.open(d / "satellite.tif") as tile, rasterio.open(tmp_path / "zenith_geo.tif") as geo:
+        assert geo.crs == tile.crs and geo.res == tile.res and geo.count == 4
+        col_off, row_off = ~tile.transform * (geo.transform.c, geo.transform.f)
+        assert col_off == pytest.approx(round(col_off), abs=1e-6) and row_off == pytest.approx(round(row_off), abs=1e-6)
+        window = rasterio.windows.Window(round(col_off), round(row_off), geo.width, geo.height)
+        under = np.moveaxis(tile.read(window=window), 0, -1).astype(np.float32).mean(2)
+        placed = np.moveaxis(geo.read(), 0, -1)
+        assert geo.colorinterp[3] == rasterio.enums.ColorInterp.alpha
+    covered = placed[..., 3] > 250
+    assert covered.sum() > 1500 and report["zenith_geo"]["render"] == "splat"  # the disc: ~2100 tile px
+    grey = placed[..., :3].astype(np.float32).mean(2)
+    shift, _ = cv2.phaseCorrelate(np.where(covered, grey - grey[covered].mean(), 0).astype(np.float64),
+                                  np.where(covered, under - under[covered].mean(), 0).astype(np.float64))
+    assert np.hypot(*shift) * GSD < 0.1  # metres between the placed render and the tile under it (0.02 measured)
+    assert np.corrcoef(grey[covered], under[covered])[0, 1] > 0.8

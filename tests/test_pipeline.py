@@ -18,6 +18,34 @@ REPO = Path(__file__).resolve().parents[1]
 MEAN_ERROR_BOUND_M = 3.0
 
 
+def zenith_geo_error_m(results: Path, scene: Path) -> float:
+    """Mean distance (m) between where zenith_geo.tif puts its covered pixels and where the
+    ground truth puts them (SfM cameras fitted to cameras_gt.csv: wrivinder.truth)."""
+    import numpy as np
+    import pandas as pd
+    import pycolmap
+    import rasterio
+
+    from wrivinder.placement import Placement
+    from wrivinder.satellite import inspect_satellite
+    from wrivinder.truth import true_placement
+    from wrivinder.world2model import camera_centres
+    from wrivinder.zenith.frame import ZenithFrame
+
+    frame = ZenithFrame.from_dict(json.loads((results / "zenith.json").read_text())["zenith"])
+    grid = inspect_satellite(scene / "satellite.tif").grid
+    truth = true_placement(frame, camera_centres(pycolmap.Reconstruction(results / "sparse")),
+                           pd.read_csv(scene / "cameras_gt.csv"), grid)
+    placed = Placement.from_dict(json.loads((results / "geolocate.json").read_text())["placement"])
+    with rasterio.open(results / "zenith_geo.tif") as geo:
+        assert geo.crs == grid.crs and geo.count == 4
+        rows, cols = np.nonzero(geo.read(4) > 127)
+        x, y = geo.transform * (cols + 0.5, rows + 0.5)  # covered pixel centres, tile CRS
+    sat_px = np.column_stack(grid.crs_to_pixel(x, y))
+    true_px = truth.zenith_to_satellite(placed.satellite_to_zenith(sat_px))
+    return float(np.mean(np.hypot(*(true_px - sat_px).T)) * np.mean(grid.ground_sampling_distance_m()))
+
+
 @pytest.mark.workflow
 def test_tiny_scene_end_to_end(tmp_path):
     fast = tmp_path / "fast.yaml"
@@ -35,8 +63,10 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert metrics["world2model_m"] < 0.1
     assert metrics["mean_m"] < MEAN_ERROR_BOUND_M and metrics["p67_m"] < 1.5 * MEAN_ERROR_BOUND_M, metrics
     gps = (results / "cameras_gps.csv").read_text().splitlines()
-    assert gps[0] == "image,lat,lon,alt,model,verdict,confidence" and len(gps) == 13
-    assert {line.split(",")[4] for line in gps[1:]} == {"0"}
+    assert gps[0] == ("image,lat,lon,alt,height_above_ground_m,heading_deg,pitch_deg,roll_deg,"
+                      "model,verdict,confidence") and len(gps) == 13
+    assert {line.split(",")[8] for line in gps[1:]} == {"0"}
+    assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0
     models = json.loads((results / "models.json").read_text())
     assert models["coverage"]["cameras_written"] == 12 and models["coverage"]["fraction_written"] == 1.0
     assert [m["model"] for m in models["models"]] == [0] and models["agreement"]["checks"] == []

@@ -24,6 +24,7 @@ from .errors import InputError
 from .geodesy import LocalFrame, geodesic_distance_m
 from .ground_truth import scene_ground_truth
 from .io import read_json, write_json
+from .geolocate.cameras import POSE_COLUMNS
 from .scene import list_images, load_ground_truth, read_camera_table
 from .world2model import MIN_REGISTERED_FRACTION, camera_centres, world2model
 
@@ -35,10 +36,11 @@ REPORTING_STAGES = frozenset({"metrics", "overlay", "results_table"})
 
 
 def load_predictions(path) -> pd.DataFrame:
-    """cameras_gps.csv: image,lat,lon,alt for every registered camera."""
+    """cameras_gps.csv: image,lat,lon,alt (blank where no ground altitude is configured) and
+    the pose columns, for every registered camera."""
     path = Path(path)
-    table = read_camera_table(path)
-    for col in ("lat", "lon", "alt"):
+    table = read_camera_table(path, POSE_COLUMNS)
+    for col in ("lat", "lon", "alt", *[c for c in POSE_COLUMNS if c in table.columns]):
         table[col] = pd.to_numeric(table[col], errors="coerce").astype(float)
     bad = table.loc[~np.isfinite(table[["lat", "lon"]]).all(axis=1), "image"].tolist()
     if bad:

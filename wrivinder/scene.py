@@ -77,8 +77,9 @@ def check_images(images_dir, min_images: int) -> list[str]:
     return names
 
 
-def read_camera_table(path) -> pd.DataFrame:
-    """A CSV of image,lat,lon,alt rows (ground truth or predictions), columns checked, names as text."""
+def read_camera_table(path, extra=()) -> pd.DataFrame:
+    """A CSV of image,lat,lon,alt rows (ground truth or predictions), columns checked, names as
+    text; the ``extra`` columns are kept where the file has them."""
     path = Path(path)
     try:
         table = pd.read_csv(path)
@@ -87,7 +88,7 @@ def read_camera_table(path) -> pd.DataFrame:
     missing = [c for c in GT_COLUMNS if c not in table.columns]
     if missing:
         raise InputError(path, f"missing column(s) {missing}; expected header {','.join(GT_COLUMNS)}")
-    table = table[GT_COLUMNS].copy()
+    table = table[GT_COLUMNS + [c for c in extra if c in table.columns]].copy()
     table["image"] = table["image"].astype(str)
     return table
 

@@ -84,3 +84,9 @@ def camera_centres(reconstruction: pycolmap.Reconstruction) -> dict:
     """image name -> camera centre in the model frame, for every registered image."""
     return {reconstruction.image(i).name: np.asarray(reconstruction.image(i).projection_center())
             for i in reconstruction.reg_image_ids()}
+
+
+def camera_rotations(reconstruction: pycolmap.Reconstruction) -> dict:
+    """image name -> (3, 3) rotation from the model frame into the camera's, for every registered image."""
+    return {reconstruction.image(i).name: np.asarray(reconstruction.image(i).cam_from_world().rotation.matrix())
+            for i in reconstruction.reg_image_ids()}

@@ -12,9 +12,13 @@ answer; the ground points still fix the in-plane rotation, the translation and t
 The fit must keep the zenith vertical as local up (``max_up_error_deg``): a mirrored or
 tilted fit is an error, not a result.
 
-Altitudes: the satellite has none, so the local frame's z = 0 is the ground plane of the
-zenith stage and ``alt = z + ground_altitude_m`` (config, default 0): a camera's ``alt`` is
-its height above the ground plus that configured ground altitude, in metres.
+Heights: the satellite has none, so the local frame's z = 0 is the ground plane of the
+zenith stage. ``height_above_ground_m`` is z; ``alt`` (ellipsoidal metres) is z plus
+``ground_altitude_m`` where config gives the ground's altitude, and blank otherwise.
+Orientation: ``heading_deg`` is where the optical axis points, clockwise from north
+(from the image's top for a camera looking straight down), ``pitch_deg`` its angle above
+the horizon (negative: looking down), ``roll_deg`` the turn about it (positive: the right
+side down).
 """
 
 import json
@@ -32,7 +36,8 @@ from .correspond import Correspondences
 
 log = logging.getLogger(__name__)
 
-# what a merged camera table carries beside image,lat,lon,alt (geolocate/merge.py)
+POSE_COLUMNS = ("height_above_ground_m", "heading_deg", "pitch_deg", "roll_deg")
+# what a merged camera table carries beside image,lat,lon,alt and the pose (geolocate/merge.py)
 PER_CAMERA_COLUMNS = ("model", "verdict", "confidence")
 
 
@@ -96,14 +101,38 @@ def fit_model_to_world(corr: Correspondences, frame: LocalFrame, up_model, metre
     return ModelToWorld(sim, frame, inliers, residuals, up_error)
 
 
-def cameras_to_wgs84(centres: dict, fit: ModelToWorld) -> pd.DataFrame:
-    """image name -> model camera centre  ==>  image,lat,lon,alt (sorted by image)."""
+def camera_angles(world_from_cam: np.ndarray) -> tuple[float, float, float]:
+    """(heading, pitch, roll) in degrees of a camera whose axes (COLMAP: x right, y down, z
+    forward) are the columns of ``world_from_cam`` in an east-north-up frame."""
+    right, down, forward = (world_from_cam[:, i] for i in range(3))
+    up = np.array([0.0, 0.0, 1.0])
+    pitch = float(np.degrees(np.arcsin(np.clip(forward[2], -1.0, 1.0))))
+    towards = forward if np.hypot(forward[0], forward[1]) > 1e-3 else -down  # nadir: the image's top
+    heading = float(np.degrees(np.arctan2(towards[0], towards[1])) % 360.0)
+    level_right = np.cross(forward, up)
+    if np.linalg.norm(level_right) < 1e-6:
+        return heading, pitch, 0.0
+    level_right /= np.linalg.norm(level_right)
+    roll = float(np.degrees(np.arctan2(np.dot(np.cross(level_right, right), forward), np.dot(level_right, right))))
+    return heading, pitch, roll
+
+
+def cameras_to_wgs84(centres: dict, fit: ModelToWorld, cam_from_model: dict | None = None,
+                     ground_altitude_m: float | None = None) -> pd.DataFrame:
+    """image name -> model camera centre (and rotation ``cam_from_model``)  ==>
+    image,lat,lon,alt + the pose columns, sorted by image."""
     names = sorted(centres)
     if not names:
-        return pd.DataFrame(columns=["image", "lat", "lon", "alt"])
+        return pd.DataFrame(columns=["image", "lat", "lon", "alt", *POSE_COLUMNS])
     local = fit.similarity.apply(np.array([centres[n] for n in names], float))
-    lat, lon, alt = fit.frame.to_wgs84(local)
-    return pd.DataFrame({"image": names, "lat": lat, "lon": lon, "alt": alt})
+    lat, lon, _ = fit.frame.to_wgs84(local)
+    height = local[:, 2]
+    alt = height + ground_altitude_m if ground_altitude_m is not None else np.full(len(names), np.nan)
+    table = pd.DataFrame({"image": names, "lat": lat, "lon": lon, "alt": alt, "height_above_ground_m": height})
+    angles = [camera_angles(fit.similarity.rotation @ np.asarray(cam_from_model[n]).T) if cam_from_model
+              else (np.nan, np.nan, np.nan) for n in names]
+    table[["heading_deg", "pitch_deg", "roll_deg"]] = np.array(angles, float).reshape(len(names), 3)
+    return table
 
 
 def write_cameras_csv(table: pd.DataFrame, path) -> None:
@@ -117,18 +146,21 @@ def cameras_geojson(table: pd.DataFrame, scene: dict | None = None) -> dict:
     so a point copied out of the file still says how far to trust it. A point's own model,
     verdict and confidence (columns of ``table``) replace the scene's."""
     scene = scene or {}
-    own = [c for c in PER_CAMERA_COLUMNS if c in table.columns]
+    own = [c for c in ("alt", *POSE_COLUMNS, *PER_CAMERA_COLUMNS) if c in table.columns]
     return {"type": "FeatureCollection", **({"properties": scene} if scene else {}),
             "features": [{"type": "Feature",
                           "geometry": {"type": "Point",
                                        "coordinates": [round(float(r["lon"]), 9), round(float(r["lat"]), 9)]},
-                          "properties": {"image": str(r["image"]), "alt": round(float(r["alt"]), 3), **scene,
-                                         **{c: _plain(r[c]) for c in own}}}
+                          "properties": {"image": str(r["image"]), **scene, **{c: _plain(r[c]) for c in own}}}
                          for _, r in table.iterrows()]}
 
 
 def _plain(value):
-    return value.item() if isinstance(value, np.generic) else value
+    """A JSON value: numbers rounded to 4 decimals, NaN as null."""
+    value = value.item() if isinstance(value, np.generic) else value
+    if isinstance(value, float):
+        return round(value, 4) if np.isfinite(value) else None
+    return value
 
 
 def write_cameras_geojson(table: pd.DataFrame, path, scene: dict | None = None) -> None:

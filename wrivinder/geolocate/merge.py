@@ -34,7 +34,7 @@ from ..errors import InputError
 from ..geodesy import geodesic_distance_m
 from ..io import read_json, write_json
 from ..metrics import load_predictions
-from .cameras import write_cameras_csv, write_cameras_geojson
+from .cameras import PER_CAMERA_COLUMNS, POSE_COLUMNS, write_cameras_csv, write_cameras_geojson
 from .settings import MergeSettings
 
 log = logging.getLogger(__name__)
@@ -131,7 +131,8 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
         "agreement": {"checks": judged["checks"], "agree_m": settings.agree_m,
                       "link_min_inliers": settings.link_min_inliers},
     }
-    write_cameras_csv(merged[["image", "lat", "lon", "alt", "model", "verdict", "confidence"]], cameras_out)
+    columns = ["image", "lat", "lon", "alt", *[c for c in POSE_COLUMNS if c in merged.columns], *PER_CAMERA_COLUMNS]
+    write_cameras_csv(merged[columns], cameras_out)
     write_cameras_geojson(merged, geojson_out, {"verdict": report["verdict"], "confidence": report["confidence"]})
     write_json(report_out, report)
     for entry in per_model:

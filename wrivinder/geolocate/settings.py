@@ -71,5 +71,5 @@ class GeolocateSettings:
     nearest_splat_px: float = 2.0  # ... when that splat is closer than this (zenith px, in 3-D)
     ransac_max_error_m: float = 0.5  # inlier threshold of the model -> local similarity
     max_up_error_deg: float = 2.0  # the similarity must keep model up (zenith frame) as local up
-    ground_altitude_m: float = 0.0  # altitude of the ground plane (the satellite gives none)
+    ground_altitude_m: float | None = None  # ellipsoidal altitude of the ground; None: alt left blank
     seed: int = 0

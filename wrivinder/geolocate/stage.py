@@ -20,12 +20,13 @@ from ..placement import Placement
 from ..satellite import load_satellite
 from ..splat.ply import read_ply
 from ..splat.views import load_reconstruction, sparse_points
-from ..world2model import camera_centres
+from ..world2model import camera_centres, camera_rotations
 from ..zenith.frame import ZenithFrame
 from ..zenith.png import read_rgba_png
 from .cameras import cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv
 from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
                          sfm_correspondences)
+from .georaster import write_zenith_geotiff
 from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
 from .verify import candidates_from_dtm, judge, refine_candidates
@@ -50,9 +51,10 @@ def read_dtm(dtm_json, zenith_size) -> dict:
 
 
 def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
-                  cameras_csv, report_json, settings: GeolocateSettings) -> dict:
+                  cameras_csv, report_json, settings: GeolocateSettings, zenith_geo_tif=None) -> dict:
     """``renders``: source name -> RGBA PNG in the zenith frame (``splat``: zenith.png,
-    ``ortho``: zenith_ortho.png), the renders the placement search ran on."""
+    ``ortho``: zenith_ortho.png), the renders the placement search ran on. ``zenith_geo_tif``:
+    where the chosen render, placed, is written as a GeoTIFF on the tile's grid."""
     t0 = time.perf_counter()
     zenith_report = read_json(zenith_json)
     frame = ZenithFrame.from_dict(zenith_report["zenith"])
@@ -76,7 +78,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
 
     alpha = rgba[..., 3].astype(np.float32) / 255
-    world = placement_frame(placement, sat.grid, settings.ground_altitude_m)
+    world = placement_frame(placement, sat.grid, settings.ground_altitude_m or 0.0)
     thr = settings.fine.alpha_threshold
     parts = [ground_correspondences(frame, placement, alpha, sat.grid, world, thr, settings.grid_step_px,
                                     settings.max_correspondences, settings.seed)]
@@ -96,7 +98,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     fit = fit_model_to_world(corr, world, up_model, mpu, settings.ransac_max_error_m, settings.max_up_error_deg,
                              settings.seed)
     centres = camera_centres(rec)
-    table = cameras_to_wgs84(centres, fit)
+    table = cameras_to_wgs84(centres, fit, camera_rotations(rec), settings.ground_altitude_m)
 
     footprint_mpu = footprint.get("scale", {}).get("metres_per_unit")
     residuals = {"all": residual_stats(fit.residuals_m), "inliers": residual_stats(fit.residuals_m[fit.inliers])}
@@ -127,11 +129,15 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
                         "footprint_m_per_unit": footprint_mpu,
                         "ratio_to_footprint": (fit.similarity.scale / footprint_mpu) if footprint_mpu else None},
         "altitude": {"ground_altitude_m": settings.ground_altitude_m,
-                     "meaning": "alt = height above the zenith ground plane (m) + ground_altitude_m; "
-                                "the satellite gives no altitude"},
+                     "meaning": "height_above_ground_m: above the zenith ground plane; alt (ellipsoidal m) = "
+                                "that + ground_altitude_m, blank where it is not configured (the satellite "
+                                "gives no altitude)"},
         "cameras": int(len(table)),
         "seconds": time.perf_counter() - t0,
     }
+    if zenith_geo_tif:
+        report["zenith_geo"] = {"path": str(zenith_geo_tif), "render": chosen.source,
+                                **write_zenith_geotiff(rgba, placement, sat.grid, zenith_geo_tif)}
     write_cameras_csv(table, cameras_csv)
     write_json(report_json, report)
     log.info("geolocate: fine %s (%s), %d correspondences (%d ground, %d sfm), %d inliers, median residual %.3f m, "
