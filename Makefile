@@ -5,8 +5,9 @@ PYTHON ?= python3
 CORES  ?= 2
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.wrivinder-installed
+LEARNED_STAMP := $(VENV)/.wrivinder-learned-installed
 
-.PHONY: install demo test lint clean-results
+.PHONY: install demo demo-quick test lint clean-results
 
 install: $(STAMP)
 
@@ -17,10 +18,18 @@ $(STAMP): requirements.txt pyproject.toml scripts/system_deps.sh
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $@
 
+$(LEARNED_STAMP): $(STAMP) requirements-learned.txt
+	$(BIN)/python -m pip install --quiet -r requirements-learned.txt
+	touch $@
+
 demo: $(STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) --profile profiles/local demo
 
-test: $(STAMP)
+demo-quick: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) --profile profiles/local \
+		--configfile config.yaml configs/demo-quick.yaml -- results/synth_tiny/metrics.json results/synth_tiny/overlay.png
+
+test: $(STAMP) $(LEARNED_STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
 	PATH=$(abspath $(BIN)):$$PATH python -m pytest -q
 

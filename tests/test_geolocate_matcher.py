@@ -15,6 +15,7 @@ from wrivinder.geolocate.settings import FineSettings
 def tiny_eloftr(tmp_path_factory):
     """MatchAnything's matcher architecture, a few thousand random weights, 128x128 input."""
     import torch
+    pytest.importorskip("transformers")
     from transformers import EfficientLoFTRConfig, EfficientLoFTRForKeypointMatching
     from transformers.models.efficientloftr.image_processing_pil_efficientloftr import (
         EfficientLoFTRImageProcessorPil)

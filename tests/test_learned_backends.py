@@ -55,6 +55,7 @@ def _tiny_scene(root):
 
 
 def _tiny_segformer(folder):
+    pytest.importorskip("transformers")
     from transformers import SegformerConfig, SegformerForSemanticSegmentation, SegformerImageProcessor
 
     torch.manual_seed(0)
@@ -68,6 +69,7 @@ def _tiny_segformer(folder):
 
 def _tiny_dpt(folder, depth_m=3.0):
     """A tiny random DPT whose last layer is set to predict ``depth_m`` everywhere."""
+    pytest.importorskip("transformers")
     from transformers import DPTConfig, DPTForDepthEstimation, DPTImageProcessor
 
     torch.manual_seed(0)
@@ -167,6 +169,7 @@ def test_tiny_segformer_loads_from_disk_and_labels_the_points(tmp_path):
 
 
 def test_tiny_mask2former_loads_through_universal_segmentation(tmp_path):
+    pytest.importorskip("transformers")
     from transformers import (Mask2FormerConfig, Mask2FormerForUniversalSegmentation, Mask2FormerImageProcessor,
                               SwinConfig)
 
@@ -270,3 +273,12 @@ def test_config_keys_for_the_learned_backends(config):
     assert settings.segmentation == SegmentationSettings("learned", "/s", 2.0, ("road",))
     with pytest.raises(ValueError, match="mono_depth needs"):
         estimate_scale({}, MetricSettings(backend="mono_depth"))
+
+
+def test_weights_without_the_learned_packages_say_how_to_install_them(tmp_path, monkeypatch):
+    import sys
+
+    from wrivinder.checkpoints import require_transformers
+    monkeypatch.setitem(sys.modules, "transformers", None)  # as if not installed
+    with pytest.raises(InputError, match="requirements-learned.txt"):
+        require_transformers(tmp_path, "metric.depth_weights")

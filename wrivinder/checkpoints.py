@@ -28,6 +28,16 @@ def checkpoint_folder(path, key: str) -> Path:
     return folder
 
 
+def require_transformers(path, key: str) -> None:
+    """The learned backends need the optional ``transformers`` package: say how to get it."""
+    try:
+        import transformers  # noqa: F401
+    except ImportError as err:
+        raise InputError(path, f"{key} names weights, but the learned backends' packages are not installed: "
+                               "pip install -r requirements-learned.txt (or pip install 'wrivinder[learned]')"
+                         ) from err
+
+
 def load_checkpoint(path, key: str, auto_classes: list):
     """(model in eval mode, image processor) of the first of ``auto_classes`` whose mapping
     knows the checkpoint's model type."""

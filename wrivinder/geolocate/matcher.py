@@ -10,7 +10,7 @@ import logging
 import numpy as np
 import torch
 
-from ..checkpoints import load_checkpoint
+from ..checkpoints import load_checkpoint, require_transformers
 
 log = logging.getLogger(__name__)
 
@@ -22,6 +22,7 @@ class KeypointMatcher:
     """A local keypoint-matching checkpoint: two RGB images -> matched points and scores."""
 
     def __init__(self, weights, key: str = KEY):
+        require_transformers(weights, key)
         from transformers import AutoModelForKeypointMatching
 
         self.model, self.processor = load_checkpoint(weights, key, [AutoModelForKeypointMatching])

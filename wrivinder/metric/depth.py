@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..checkpoints import load_checkpoint, read_rgb
+from ..checkpoints import load_checkpoint, read_rgb, require_transformers
 from ..errors import InputError
 from ..zenith.settings import MetricSettings
 from .scale import ScaleEstimate, scale_from_depth_pairs
@@ -27,6 +27,7 @@ class DepthEstimator:
     """A local depth checkpoint: RGB photo -> (H, W) depth in metres."""
 
     def __init__(self, weights, key: str = KEY):
+        require_transformers(weights, key)
         from transformers import AutoModelForDepthEstimation
 
         self.model, self.processor = load_checkpoint(weights, key, [AutoModelForDepthEstimation])

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from ..checkpoints import load_checkpoint, read_rgb
+from ..checkpoints import load_checkpoint, read_rgb, require_transformers
 from ..errors import InputError
 from .settings import SegmentationSettings
 
@@ -69,6 +69,7 @@ class Segmenter:
     """A local semantic-segmentation checkpoint: RGB photo -> (H, W) class ids."""
 
     def __init__(self, weights, key: str = "zenith.segmentation.weights"):
+        require_transformers(weights, key)
         from transformers import AutoModelForSemanticSegmentation, AutoModelForUniversalSegmentation
 
         self.model, self.processor = load_checkpoint(
