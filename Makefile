@@ -27,7 +27,8 @@ demo: $(STAMP)
 
 demo-quick: $(STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) --profile profiles/local \
-		--configfile config.yaml configs/demo-quick.yaml -- results/synth_tiny/metrics.json results/synth_tiny/overlay.png
+		--configfile config.yaml configs/demo-quick.yaml -- results/synth_tiny/metrics.json results/synth_tiny/overlay.png \
+		results/synth_tiny/georeferenced.json
 
 test: $(STAMP) $(LEARNED_STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint

@@ -31,8 +31,9 @@ localrules:
 
 
 rule demo:
-    """The README's main job: the default scene end to end (camera GPS, metrics, overlay)."""
+    """The README's main job: the default scene end to end (camera GPS, metrics, overlay, the georeferenced model)."""
     default_target: True
     input:
         f"results/{config['default_scene']}/metrics.json",
         f"results/{config['default_scene']}/overlay.png",
+        f"results/{config['default_scene']}/georeferenced.json",

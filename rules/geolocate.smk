@@ -33,6 +33,29 @@ rule geolocate:
         "../workflow_scripts/geolocate.py"
 
 
+rule georeference:
+    """The model and the splats in the local metric frame the geolocation found."""
+    input:
+        sparse="results/{scene}/sparse",
+        splat="results/{scene}/splat.ply",
+        geolocate="results/{scene}/geolocate.json",
+    output:
+        sparse=directory("results/{scene}/sparse_geo"),
+        ply="results/{scene}/splat_geo.ply",
+        report="results/{scene}/georeferenced.json",
+    conda:
+        "../envs/wrivinder.yaml"
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    log:
+        stage_log("georeference"),
+    benchmark:
+        stage_benchmark("georeference")
+    script:
+        "../workflow_scripts/georeference.py"
+
+
 rule merge_models:
     input:
         sfm="results/{scene}/sfm.json",

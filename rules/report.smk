@@ -90,3 +90,4 @@ rule all_scenes:
     input:
         "results/table.md",
         expand("results/{scene}/overlay.png", scene=SATELLITE_SCENES),
+        expand("results/{scene}/georeferenced.json", scene=SATELLITE_SCENES),

@@ -54,7 +54,8 @@ def test_tiny_scene_end_to_end(tmp_path):
                # one SfM thread: pycolmap's multi-threaded mapping is not reproducible, and the
                # tiny scene's placement then flips between near-equal peaks from run to run
                "--cores", "2", "--set-threads", "sfm=1", "--configfile", str(REPO / "config.yaml"), str(fast), "--",
-               "results/synth_tiny/metrics.json", "results/synth_tiny/overlay.png"]
+               "results/synth_tiny/metrics.json", "results/synth_tiny/overlay.png",
+               "results/synth_tiny/georeferenced.json"]
     done = subprocess.run(command, capture_output=True, text=True, timeout=900,
                           env={**os.environ, "PYTHONPATH": str(REPO)})
     assert done.returncode == 0, done.stderr[-3000:]
@@ -67,6 +68,8 @@ def test_tiny_scene_end_to_end(tmp_path):
                       "model,verdict,confidence") and len(gps) == 13
     assert {line.split(",")[8] for line in gps[1:]} == {"0"}
     assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0
+    import pycolmap
+    assert pycolmap.Reconstruction(str(results / "sparse_geo")).num_reg_images() == 12
     models = json.loads((results / "models.json").read_text())
     assert models["coverage"]["cameras_written"] == 12 and models["coverage"]["fraction_written"] == 1.0
     assert [m["model"] for m in models["models"]] == [0] and models["agreement"]["checks"] == []

@@ -36,3 +36,15 @@ def sh_to_rgb(coeffs: torch.Tensor, dirs: torch.Tensor, degree: int) -> torch.Te
                           + C3[4] * x * (4 * zz - xx - yy) * coeffs[:, 13] + C3[5] * z * (xx - yy) * coeffs[:, 14]
                           + C3[6] * x * (xx - 3 * yy) * coeffs[:, 15])
     return torch.clamp(result + 0.5, min=0.0)
+
+
+def sh_basis(dirs: torch.Tensor, degree: int) -> torch.Tensor:
+    """(N, K) values of each SH coefficient's basis function at unit ``dirs`` (N, 3), exactly
+    as :func:`sh_to_rgb` weighs them (a small unit coefficient each, so the clamp never acts)."""
+    k_total, unit = num_coeffs(degree), 0.1
+    basis = torch.empty((len(dirs), k_total), dtype=dirs.dtype)
+    for k in range(k_total):
+        coeffs = torch.zeros((len(dirs), k_total, 3), dtype=dirs.dtype)
+        coeffs[:, k, 0] = unit
+        basis[:, k] = (sh_to_rgb(coeffs, dirs, degree)[:, 0] - 0.5) / unit
+    return basis
