@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.wrivinder-installed
 LEARNED_STAMP := $(VENV)/.wrivinder-learned-installed
 
-.PHONY: install demo demo-quick test lint clean-results
+.PHONY: install demo demo-quick test lint nightly clean-results
 
 install: $(STAMP)
 
@@ -33,6 +33,14 @@ demo-quick: $(STAMP)
 test: $(STAMP) $(LEARNED_STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
 	PATH=$(abspath $(BIN)):$$PATH python -m pytest -q
+
+# Every scene with data (synthetic, validation, real) through the workflow; the table copied to
+# benchmarks/results/ and appended to its history with the date and commit; the trend plot and
+# the Snakemake report (results/report.html) that shows both.
+nightly: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH python benchmarks/results_table.py --cores $(CORES) --target all_scenes
+	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) results/trend.png
+	PATH=$(abspath $(BIN)):$$PATH snakemake --report results/report.html all_scenes
 
 lint: $(STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint

@@ -79,8 +79,24 @@ rule results_table:
         "../workflow_scripts/results_table.py"
 
 
+rule trend:
+    """Each scene's error and run time over the nightly runs recorded in the history."""
+    input:
+        "benchmarks/results/table.jsonl",
+    output:
+        report("results/trend.png", caption="../report/trend.rst", category="Results table",
+               labels={"table": "trend"}),
+    conda:
+        "../envs/wrivinder.yaml"
+    log:
+        "results/logs/trend.log",
+    script:
+        "../workflow_scripts/trend.py"
+
+
 localrules:
     results_table,
+    trend,
     all_scenes,
 
 
@@ -89,5 +105,6 @@ rule all_scenes:
     figures the report shows). `snakemake --report report.html all_scenes` after a run."""
     input:
         "results/table.md",
+        "results/trend.png",
         expand("results/{scene}/overlay.png", scene=SATELLITE_SCENES),
         expand("results/{scene}/georeferenced.json", scene=SATELLITE_SCENES),
