@@ -12,8 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import rasterio
-from rasterio.enums import ColorInterp
+from rasterio.enums import ColorInterp, MaskFlags
 from rasterio.errors import NotGeoreferencedWarning, RasterioIOError
+from rasterio.windows import Window
 
 from .errors import InputError
 from .geodesy import GeoGrid
@@ -21,7 +22,7 @@ from .sampling import sample_points
 
 log = logging.getLogger(__name__)
 MIN_VALID_FRACTION = 0.05  # a tile with less ground than this cannot place anything
-MASK_CHECK_PX = 1024  # the valid fraction is read from a mask decimated to this many pixels a side
+MASK_CHECK_BLOCKS = 400  # the valid fraction is read from at most this many of the file's blocks
 TILE_HELP = "e.g. EPSG:3857 for ESRI tiles, a UTM zone for NAIP"
 
 
@@ -112,16 +113,34 @@ def _check_header(ds, path) -> GeoGrid:
     return GeoGrid(ds.transform, ds.crs, ds.width, ds.height)
 
 
+def _valid_fraction(ds, bands) -> float:
+    """The share of ground pixels: 1 from the header when no band has a mask, else from the
+    first colour band's mask (alpha, nodata and internal masks all show there) on a regular
+    sample of at most ``MASK_CHECK_BLOCKS`` of the file's blocks, so a large tile is not
+    decompressed whole."""
+    if all(MaskFlags.all_valid in ds.mask_flag_enums[b - 1] for b in bands):
+        return 1.0
+    block_h, block_w = ds.block_shapes[bands[0] - 1]
+    rows, cols = range(0, ds.height, block_h), range(0, ds.width, block_w)
+    step = max(1, int(np.ceil(np.sqrt(len(rows) * len(cols) / MASK_CHECK_BLOCKS))))
+    valid = total = 0
+    with rasterio.Env(GDAL_CACHEMAX=64):  # MB: the block cache would otherwise grow with the sample
+        for row in rows[step // 2::step] or rows[:1]:
+            for col in cols[step // 2::step] or cols[:1]:
+                mask = ds.read_masks(bands[0], window=Window(col, row, min(block_w, ds.width - col),
+                                                             min(block_h, ds.height - row)))
+                valid, total = valid + int((mask > 0).sum()), total + mask.size
+    return valid / total
+
+
 def inspect_satellite(path) -> TileInfo:
-    """Check a tile from its header and a decimated mask only: a 20000 px tile is not read."""
+    """Check a tile from its header and a sample of its mask only: a 20000 px tile is not read."""
     path = Path(path)
     with _open(path) as ds:
         grid = _check_header(ds, path)
         bands, palette, notes = _pick_bands(ds, path)
-        factor = max(1, int(np.ceil(max(ds.width, ds.height) / MASK_CHECK_PX)))
-        mask = ds.dataset_mask(out_shape=(max(1, ds.height // factor), max(1, ds.width // factor)))
+        valid_fraction = _valid_fraction(ds, bands)
         dtype = ds.dtypes[bands[0] - 1]
-    valid_fraction = float((mask > 0).mean())
     if valid_fraction < MIN_VALID_FRACTION:
         raise InputError(path, f"only {valid_fraction:.1%} of the tile holds ground (the rest is alpha 0, "
                                "nodata or masked)")
