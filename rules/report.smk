@@ -82,7 +82,7 @@ rule results_table:
 rule trend:
     """Each scene's error and run time over the nightly runs recorded in the history."""
     input:
-        "benchmarks/results/table.jsonl",
+        Path(workflow.basedir) / "benchmarks/results/table.jsonl",  # the repository's history, from any work folder
     output:
         report("results/trend.png", caption="../report/trend.rst", category="Results table",
                labels={"table": "trend"}),
@@ -107,4 +107,3 @@ rule all_scenes:
         "results/table.md",
         "results/trend.png",
         expand("results/{scene}/overlay.png", scene=SATELLITE_SCENES),
-        expand("results/{scene}/georeferenced.json", scene=SATELLITE_SCENES),

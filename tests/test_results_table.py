@@ -162,7 +162,7 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
     scenes = {s: {"dataset_type": "Image Density", "source": "mine", "satellite_source": "x"}
               for s in ("with_sat", "no_sat")}
     configfile = _workdir(tmp_path, config, scenes)
-    allowed = ["--allowed-rules", "metrics", "overlay", "results_table", "all_scenes"]
+    allowed = ["--allowed-rules", "metrics", "overlay", "results_table", "trend", "all_scenes"]
     result = _run(["--cores", "1", *allowed, "--", "all_scenes"], tmp_path, configfile)
     assert result.returncode == 0, result.stderr[-3000:]
     table = pd.read_csv(tmp_path / "results/table.csv").set_index("scene")
@@ -172,6 +172,7 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
     assert (tmp_path / "results/with_sat/overlay.png").stat().st_size > 10_000
     assert not (tmp_path / "results/no_sat/overlay.png").exists()
     assert (tmp_path / "results/with_sat/benchmarks/metrics.tsv").is_file()
+    assert (tmp_path / "results/trend.png").stat().st_size > 10_000  # drawn from the repository's history
     report = _run([*allowed, "--report", str(tmp_path / "report.html"), "--", "all_scenes"], tmp_path, configfile)
     assert report.returncode == 0, report.stderr[-3000:]
     assert "overlay.png" in report.stdout + report.stderr
