@@ -18,6 +18,23 @@ REPO = Path(__file__).resolve().parents[1]
 MEAN_ERROR_BOUND_M = 3.0
 
 
+def pose_errors_deg(results: Path, scene: Path) -> tuple[float, float, float]:
+    """Largest heading, pitch and roll errors (degrees) of cameras_gps.csv against the
+    synthetic scene's true camera rotations (its frame is east-north-up)."""
+    import numpy as np
+    import pandas as pd
+
+    from wrivinder.geolocate.cameras import camera_angles
+
+    predicted = pd.read_csv(results / "cameras_gps.csv").set_index("image")
+    worst = np.zeros(3)
+    for pose in json.loads((scene / "synthetic_truth.json").read_text())["poses"]:
+        truth = np.array(camera_angles(np.asarray(pose["R_cam_from_world"]).T))
+        row = predicted.loc[pose["image"], ["heading_deg", "pitch_deg", "roll_deg"]].to_numpy(float)
+        worst = np.maximum(worst, np.abs((row - truth + 180) % 360 - 180))
+    return tuple(worst)
+
+
 def zenith_geo_error_m(results: Path, scene: Path) -> float:
     """Mean distance (m) between where zenith_geo.tif puts its covered pixels and where the
     ground truth puts them (SfM cameras fitted to cameras_gt.csv: wrivinder.truth)."""
@@ -67,7 +84,8 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert gps[0] == ("image,lat,lon,alt,height_above_ground_m,heading_deg,pitch_deg,roll_deg,"
                       "model,verdict,confidence") and len(gps) == 13
     assert {line.split(",")[8] for line in gps[1:]} == {"0"}
-    assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0
+    assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0  # 0.36 m measured
+    assert max(pose_errors_deg(results, tmp_path / "data/synthetic/synth_tiny")) < 2.0  # 0.69 heading, 0.09 pitch, 0.16 roll measured
     import pycolmap
     assert pycolmap.Reconstruction(str(results / "sparse_geo")).num_reg_images() == 12
     models = json.loads((results / "models.json").read_text())
