@@ -54,9 +54,9 @@ def scene_photos(wildcards):
 
 
 def scene_files(wildcards):
-    """The scene's inputs that exist (a synthetic scene's are all made by its rule)."""
+    """The scene's inputs beside its photos (scene_photos) that exist; a synthetic scene's are all made by its rule."""
     root = scene_root(wildcards.scene)
-    files = {"images": scene_photos(wildcards)}
+    files = {}
     for key, name in (("satellite", "satellite.tif"), ("ground_truth", "cameras_gt.csv"), ("metadata", "scene.yaml")):
         if scene_of(wildcards.scene) in SYNTHETIC_SCENES or (root / name).exists():
             files[key] = str(root / name)

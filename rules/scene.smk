@@ -4,6 +4,7 @@
 rule scene_check:
     input:
         unpack(scene_files),
+        images=scene_photos,
     output:
         "results/{scene}/scene.json",
     wildcard_constraints:

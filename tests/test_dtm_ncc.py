@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 from dtm_helpers import paste, render_like, textured_tile
 
+from wrivinder.dtm.images import fill_off_ground
 from wrivinder.dtm.ncc import ncc_score_maps
 from wrivinder.dtm.peaks import confidence, find_peaks
 from wrivinder.placement import Placement, placement_error
@@ -101,7 +102,7 @@ def test_ground_the_tile_masks_is_never_matched():
     tile = paste(paste(textured_tile(1), rgba, truth), rgba, decoy)
     valid = np.ones(tile.shape[:2], bool)
     valid[170:, 170:] = False
-    maps = ncc_score_maps(tile, rgba, 1.0, [30.0], [1.0], "ncc", tile_valid=valid)
+    maps = ncc_score_maps(fill_off_ground(tile, valid), rgba, 1.0, [30.0], [1.0], "ncc", tile_valid=valid)
     best = find_peaks(maps, 1.0, 1.0, (60, 40), 0, 20.0)[0]
     assert placement_error(best.placement, truth, 1.0)["centre_error_m"] < 1.0
     assert maps.scores[0, 0, 220, 230] == -1.0 and best.score > 0.9

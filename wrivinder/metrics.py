@@ -22,9 +22,9 @@ import pycolmap
 
 from .errors import InputError
 from .geodesy import LocalFrame, geodesic_distance_m
+from .geolocate.cameras import POSE_COLUMNS
 from .ground_truth import scene_ground_truth
 from .io import read_json, write_json
-from .geolocate.cameras import POSE_COLUMNS
 from .scene import list_images, load_ground_truth, read_camera_table
 from .world2model import MIN_REGISTERED_FRACTION, camera_centres, world2model
 

@@ -113,6 +113,13 @@ def _check_header(ds, path) -> GeoGrid:
     return GeoGrid(ds.transform, ds.crs, ds.width, ds.height)
 
 
+def read_tile_grid(path) -> GeoGrid:
+    """The tile's pixel grid from its header (checked as the scene check does), for the stages
+    that need only its CRS or ground sampling distance."""
+    with _open(path) as ds:
+        return _check_header(ds, Path(path))
+
+
 def _valid_fraction(ds, bands) -> float:
     """The share of ground pixels: 1 from the header when no band has a mask, else from the
     first colour band's mask (alpha, nodata and internal masks all show there) on a regular

@@ -38,8 +38,10 @@ def plot_trend(history: pd.DataFrame, png) -> None:
     for ax, (column, label, log_scale) in zip(axes, PANELS):
         colours = plt.get_cmap("tab20")
         for i, (scene, rows) in enumerate(history.sort_values("date").groupby("scene", sort=True)):
-            values = pd.to_numeric(rows.get(column), errors="coerce") if column in rows else None
-            if values is None or values.isna().all():
+            if column not in rows:
+                continue
+            values = pd.to_numeric(rows[column], errors="coerce")
+            if values.isna().all():
                 continue
             x = [index[(d, c)] for d, c in zip(rows["date"], rows["commit"])]
             ax.plot(x, values, marker="os^D"[i // 20 % 4], color=colours(i % 20), label=scene)

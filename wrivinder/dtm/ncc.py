@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 
 from ..colour import chroma_share
-from .images import erode, fill_off_ground, gradient_magnitude, grey, warp_template
+from .images import erode, gradient_magnitude, grey, warp_template
 from .scores import ReducedScores, ScoreMaps
 
 MODES = {"ncc": ("chroma",), "ncc_intensity": ("intensity",), "ncc_gradient": ("gradient",),
@@ -27,7 +27,7 @@ def _match(image, template, mask) -> np.ndarray:
     return np.where(np.isfinite(res), np.clip(res, -1, 1), -1).astype(np.float32)
 
 
-def _masked_ncc_like(res, pad, tile_shape, template_shape) -> np.ndarray:
+def _centres_on_tile(res, pad, tile_shape, template_shape) -> np.ndarray:
     """The part of a padded-image match result whose template centres lie on the tile."""
     h, w = template_shape[:2]
     y0, x0 = pad - h // 2, pad - w // 2
@@ -36,7 +36,7 @@ def _masked_ncc_like(res, pad, tile_shape, template_shape) -> np.ndarray:
 
 def _masked_ncc(image_padded, pad, tile_shape, template, mask) -> np.ndarray:
     """Score for every centre (integer continuous coordinate 0..W, 0..H) of the tile."""
-    return _masked_ncc_like(_match(image_padded, template, mask), pad, tile_shape, template.shape)
+    return _centres_on_tile(_match(image_padded, template, mask), pad, tile_shape, template.shape)
 
 
 def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int) -> np.ndarray:
@@ -60,8 +60,12 @@ MIN_TILE_COVER = 0.5  # placements whose render falls less than this on the tile
 
 def _tile_cover(valid_padded, pad, tile_shape, mask) -> np.ndarray:
     """Share of the template's mask that lands on the tile's ground, for every centre."""
-    return _masked_ncc_like(cv2.matchTemplate(valid_padded, mask.astype(np.float32), cv2.TM_CCORR)
+    return _centres_on_tile(cv2.matchTemplate(valid_padded, mask.astype(np.float32), cv2.TM_CCORR)
                             / max(float(mask.sum()), 1.0), pad, tile_shape, mask.shape)
+
+
+def _weighted_by_cover(score: np.ndarray, cover: np.ndarray) -> np.ndarray:
+    return np.where(cover >= MIN_TILE_COVER, score * cover, -1.0).astype(np.float32)
 
 
 def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
@@ -77,8 +81,8 @@ def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
 class NccSearch:
     """Masked NCC of one render's turned and scaled templates against the tile, map by map.
 
-    ``tile_valid`` ((H, W) bool, or None for all): the tile's ground pixels. Where it has
-    holes (alpha 0, nodata), they are filled with the mean ground colour, and each score is
+    ``tile_valid`` ((H, W) bool, or None for all): the tile's ground pixels; its holes (alpha 0,
+    nodata) must already be flat (:func:`~wrivinder.dtm.images.fill_off_ground`). Each score is
     weighted by the share of the render that lands on ground (-1 below ``MIN_TILE_COVER``),
     so a hole never matches the render's own dark or flat parts."""
 
@@ -90,7 +94,6 @@ class NccSearch:
         self.templates = [[warp_template(zenith_rgba, r, base_scale * f) for r in rotations_deg]
                           for f in scale_factors]
         self.pad = max(max(t.mask.shape) for row in self.templates for t in row) // 2 + 1
-        tile = fill_off_ground(tile, tile_valid)
         fill = [float(v) for v in tile.reshape(-1, 3).mean(0)]
         padded = cv2.copyMakeBorder(tile, *(4 * [self.pad]), cv2.BORDER_CONSTANT, value=fill)
         self.images = {m: _structure(padded, m) for m in weights}
@@ -98,11 +101,6 @@ class NccSearch:
         self.valid_padded = None if tile_valid is None else cv2.copyMakeBorder(
             tile_valid.astype(np.float32), *(4 * [self.pad]), cv2.BORDER_CONSTANT, value=0.0)
 
-    def _weighted_by_cover(self, score: np.ndarray, si: int, ri: int, cover_of) -> np.ndarray:
-        if self.valid_padded is None:
-            return score
-        cover = cover_of(self.templates[si][ri].mask)
-        return np.where(cover >= MIN_TILE_COVER, score * cover, -1.0).astype(np.float32)
 
     @property
     def map_shape(self) -> tuple[int, int]:
@@ -119,14 +117,18 @@ class NccSearch:
         out = np.zeros(self.map_shape, np.float32)
         for m, w in self.weights.items():
             out += w * _masked_ncc(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m))
-        return self._weighted_by_cover(out, si, ri,
-                                       lambda mask: _tile_cover(self.valid_padded, self.pad, self.tile_shape, mask))
+        if self.valid_padded is None:
+            return out
+        return _weighted_by_cover(out, _tile_cover(self.valid_padded, self.pad, self.tile_shape,
+                                                   self.templates[si][ri].mask))
 
     def score_near(self, si: int, ri: int, y: int, x: int) -> np.ndarray:
         out = np.zeros((3, 3), np.float32)
         for m, w in self.weights.items():
             out += w * _masked_ncc_at(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m), y, x)
-        return self._weighted_by_cover(out, si, ri, lambda mask: self._cover_near(mask, y, x))
+        if self.valid_padded is None:
+            return out
+        return _weighted_by_cover(out, self._cover_near(self.templates[si][ri].mask, y, x))
 
     def _cover_near(self, mask, y: int, x: int) -> np.ndarray:
         """The tile cover of the 3 x 3 centres around (y, x)."""

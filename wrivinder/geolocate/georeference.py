@@ -14,10 +14,10 @@ from ..splat.ply import read_ply, write_ply
 from ..splat.transform import transform_cloud
 
 
-def read_model_to_local(geolocate_json) -> tuple[float, np.ndarray, np.ndarray, LocalFrame]:
+def read_model_to_local(report: dict, geolocate_json) -> tuple[float, np.ndarray, np.ndarray, LocalFrame]:
     """(scale, rotation, translation, frame) of geolocate.json's model -> local similarity."""
     try:
-        sim = read_json(geolocate_json)["similarity"]
+        sim = report["similarity"]
         frame = sim["local_frame"]
         return (float(sim["scale_m_per_unit"]), np.asarray(sim["rotation"], float),
                 np.asarray(sim["translation_m"], float),
@@ -27,7 +27,8 @@ def read_model_to_local(geolocate_json) -> tuple[float, np.ndarray, np.ndarray, 
 
 
 def run_georeference(sparse_dir, splat_ply, geolocate_json, sparse_out, ply_out, report_out) -> dict:
-    scale, rotation, translation, frame = read_model_to_local(geolocate_json)
+    geolocated = read_json(geolocate_json)
+    scale, rotation, translation, frame = read_model_to_local(geolocated, geolocate_json)
     rec = pycolmap.Reconstruction(str(sparse_dir))
     rec.transform(pycolmap.Sim3d(scale, pycolmap.Rotation3d(rotation), translation))
     with atomic_dir(sparse_out) as tmp:
@@ -40,7 +41,7 @@ def run_georeference(sparse_dir, splat_ply, geolocate_json, sparse_out, ply_out,
                                       "axes": "x east, y north, z up (m); z = 0 on the ground plane"},
               "applied": {"scale_m_per_unit": scale, "rotation": rotation, "translation_m": translation,
                           "maps": "local = scale * rotation @ model + translation"},
-              "verdict": read_json(geolocate_json).get("verdict"),
+              "verdict": geolocated.get("verdict"),
               "cameras": rec.num_reg_images(), "points": rec.num_points3D(), "gaussians": len(cloud)}
     write_json(report_out, report)
     return report

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..io import read_json, write_json
-from ..satellite import inspect_satellite
+from ..satellite import read_tile_grid
 from ..zenith.frame import ZenithFrame
 from ..zenith.settings import MetricSettings
 from .scale import camera_height_prior, scale_from_camera_heights, scale_from_known
@@ -68,7 +68,7 @@ def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: Metr
               "covered_W_m": None if box is None else (box[2] - box[0]) * metres_per_px,
               "covered_H_m": None if box is None else (box[3] - box[1]) * metres_per_px}
     if satellite is not None and Path(satellite).is_file():
-        gsd = inspect_satellite(satellite).grid.ground_sampling_distance_m()
+        gsd = read_tile_grid(satellite).ground_sampling_distance_m()
         report.update(satellite_gsd_m=list(gsd), W_px=report["W_m"] / gsd[0], H_px=report["H_m"] / gsd[1])
     write_json(footprint_out, report)
     log.info("metric: %.4g m per model unit (%s), zenith %.1f x %.1f m", scale.metres_per_unit, scale.method,

@@ -12,7 +12,7 @@ import torch
 
 from ..io import write_json
 from ..metric.scale import camera_height_prior, scale_from_camera_heights
-from ..satellite import inspect_satellite
+from ..satellite import read_tile_grid
 from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
@@ -63,7 +63,7 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
     provisional = scale_from_camera_heights(vertical.camera_heights, prior_m)
     pixel_m = settings.default_pixel_m
     if satellite is not None and Path(satellite).is_file():
-        pixel_m = settings.pixel_gsd_fraction * float(np.mean(inspect_satellite(satellite).grid.ground_sampling_distance_m()))
+        pixel_m = settings.pixel_gsd_fraction * float(np.mean(read_tile_grid(satellite).ground_sampling_distance_m()))
     cam_height = float(np.median(vertical.camera_heights))
     ground = xyz[vertical.ground_mask]
     ground = ground[near_cameras(ground, centres, vertical.up, settings.frame_radius_heights * cam_height)]
