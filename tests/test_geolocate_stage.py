@@ -186,7 +186,7 @@ def test_the_placed_render_lies_on_the_tile_as_a_geotiff(scene, tmp_path):
                            tmp_path / "geolocate.json", settings, zenith_geo_tif=tmp_path / "zenith_geo.tif")
     with rasterio.open(d / "satellite.tif") as tile, rasterio.open(tmp_path / "zenith_geo.tif") as geo:
         assert geo.crs == tile.crs and geo.res == tile.res and geo.count == 4
-        col_off, row_off = ~tile.transform * (geo.transform.c, geo.transform.f)
+        col_off, row_off = ~tile.transform @ (geo.transform.c, geo.transform.f)
         assert col_off == pytest.approx(round(col_off), abs=1e-6) and row_off == pytest.approx(round(row_off), abs=1e-6)
         window = rasterio.windows.Window(round(col_off), round(row_off), geo.width, geo.height)
         under = np.moveaxis(tile.read(window=window), 0, -1).astype(np.float32).mean(2)

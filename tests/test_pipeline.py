@@ -57,7 +57,7 @@ def zenith_geo_error_m(results: Path, scene: Path) -> float:
     with rasterio.open(results / "zenith_geo.tif") as geo:
         assert geo.crs == grid.crs and geo.count == 4
         rows, cols = np.nonzero(geo.read(4) > 127)
-        x, y = geo.transform * (cols + 0.5, rows + 0.5)  # covered pixel centres, tile CRS
+        x, y = geo.transform @ (cols + 0.5, rows + 0.5)  # covered pixel centres, tile CRS
     sat_px = np.column_stack(grid.crs_to_pixel(x, y))
     true_px = truth.zenith_to_satellite(placed.satellite_to_zenith(sat_px))
     return float(np.mean(np.hypot(*(true_px - sat_px).T)) * np.mean(grid.ground_sampling_distance_m()))
