@@ -183,5 +183,6 @@ def test_cameras_of_several_models_are_scored_each_and_together(tmp_path):
     assert per_model[0]["mean_m"] == pytest.approx(1.0, abs=1e-3)
     assert per_model[1]["mean_m"] == pytest.approx(4.0, abs=1e-3)
     assert per_model[1]["verdict"] == "ambiguous" and per_model[1]["cameras"] == 3
+    assert per_model[1]["confidence"] == pytest.approx(0.3)
     assert m["coverage"]["cameras_placed"] == 5 and m["summary"]["coverage"] == pytest.approx(8 / 9)
     assert m["seconds"]["geolocate"] == pytest.approx(50.0)  # the second model's stages count in the run time

@@ -140,7 +140,8 @@ def per_model_errors(cameras_gps, truth: pd.DataFrame) -> list[dict]:
     table["image"] = table["image"].astype(str)
     out = []
     for k, rows in table.groupby("model"):
-        entry = {"model": int(k), "cameras": int(len(rows)), "verdict": str(rows["verdict"].iloc[0])}
+        entry = {"model": int(k), "cameras": int(len(rows)), "verdict": str(rows["verdict"].iloc[0]),
+                 "confidence": float(rows["confidence"].iloc[0]) if "confidence" in rows else None}
         try:
             errors = geolocation_errors(rows[["image", "lat", "lon", "alt"]], truth)
             entry.update({key: errors[key] for key in ("evaluated", "mean_m", "p67_m", "centroid_m")})
