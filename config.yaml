@@ -52,6 +52,7 @@ zenith:
   default_pixel_m: 0.1         # scenes without a satellite tile
   ground_band_frac: 0.35       # render splats within 0.35 x camera height of the ground plane
   frame_radius_heights: 20.0   # frame over ground points within 20 camera heights (eye level: 33 m) of a camera
+  frame_cell_heights: 0.6      # its extent: plan cells of 0.6 camera heights (1 m) holding 3+ ground points
   segmentation:                # which SfM points are ground (README: Learned backends)
     backend: geometric         # geometric (plane below the cameras) | learned (needs weights; else geometric, logged)
     weights: null              # local transformers segmentation checkpoint folder; never downloaded

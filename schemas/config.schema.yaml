@@ -68,6 +68,7 @@ properties:
       ground_band_frac: {type: number, exclusiveMinimum: 0}
       max_pixels: {type: integer, minimum: 64}
       frame_radius_heights: {type: number, exclusiveMinimum: 0}
+      frame_cell_heights: {type: number, exclusiveMinimum: 0}
       segmentation:
         type: object
         additionalProperties: false

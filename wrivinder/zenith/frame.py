@@ -54,13 +54,27 @@ class ZenithFrame:
                    float(d["model_units_per_pixel"]), int(d["width"]), int(d["height"]))
 
 
-def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, radius_pct=98.0, margin=1.1) -> ZenithFrame:
-    """Frame over the ground points and cameras; extent from the ``radius_pct`` radius."""
+MIN_POINTS_PER_CELL = 3  # a plan cell with fewer ground points is a stray point, not ground seen
+
+
+def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, cell_units, radius_pct=98.0,
+               margin=1.1) -> ZenithFrame:
+    """Frame over the ground the points show; extent from the ``radius_pct`` radius of the
+    plan cells (``cell_units`` a side) that hold at least MIN_POINTS_PER_CELL ground points.
+
+    Cells, not points, so that the extent follows where the ground is seen and not where it
+    is most textured: an SfM model with more points on a flower bed than on the plain paving
+    round it would otherwise frame the bed and cut the plaza's ends off (synth_density_04 with
+    affine-adapted features: 16 m instead of 21.5 m, and a scale the search could not pin).
+    The cameras' plan positions count too, as before."""
     up = up / np.linalg.norm(up)
-    pts = np.vstack([ground_points, centres])
-    flat = pts - np.outer(pts @ up, up)
-    centroid = flat.mean(0) + ground_offset * up
-    rel = flat - flat.mean(0)
+    plan_basis = np.linalg.svd(np.eye(3) - np.outer(up, up))[0][:, :2]  # two unit vectors across up
+    cells, counts = np.unique(np.floor(np.asarray(ground_points, float).reshape(-1, 3) @ plan_basis / cell_units),
+                              axis=0, return_counts=True)
+    seen = np.vstack([(cells[counts >= MIN_POINTS_PER_CELL] + 0.5) * cell_units @ plan_basis.T,
+                      np.asarray(centres, float).reshape(-1, 3) @ plan_basis @ plan_basis.T])  # on the plane through 0
+    centroid = seen.mean(0) + ground_offset * up
+    rel = seen - seen.mean(0)
     values, vectors = np.linalg.eigh(np.cov(rel.T))
     x = vectors[:, -1] - (vectors[:, -1] @ up) * up
     x /= np.linalg.norm(x)
@@ -68,6 +82,28 @@ def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, radiu
     radius = float(np.percentile(np.linalg.norm(rel, axis=1), radius_pct)) * margin
     size = int(np.ceil(2 * radius / units_per_pixel))
     return ZenithFrame(np.stack([x, y, up]), centroid, units_per_pixel, size, size)
+
+
+def seen_ground_mask(frame: ZenithFrame, ground_points, cell_units: float) -> np.ndarray:
+    """(H, W) bool: zenith pixels in or next to a plan cell (``cell_units`` a side) holding at
+    least MIN_POINTS_PER_CELL ground points. Splats elsewhere are guessed, not seen: the
+    floaters and far trees a top-down render shows there matched the tile in wrong places."""
+    cell_px = cell_units / frame.units_per_pixel
+    shape = (int(np.ceil(frame.height / cell_px)) + 1, int(np.ceil(frame.width / cell_px)) + 1)
+    pix = frame.model_to_pixel(np.asarray(ground_points, float).reshape(-1, 3))[:, :2]
+    col, row = np.floor(pix[:, 0] / cell_px).astype(np.int64), np.floor(pix[:, 1] / cell_px).astype(np.int64)
+    inside = (col >= 0) & (col < shape[1]) & (row >= 0) & (row < shape[0])
+    counts = np.zeros(shape, np.int64)
+    np.add.at(counts, (row[inside], col[inside]), 1)
+    occupied = counts >= MIN_POINTS_PER_CELL
+    padded = np.pad(occupied, 1)
+    near = np.zeros_like(occupied)
+    for dr in (0, 1, 2):
+        for dc in (0, 1, 2):
+            near |= padded[dr:dr + shape[0], dc:dc + shape[1]]
+    rows = ((np.arange(frame.height) + 0.5) / cell_px).astype(np.int64)
+    cols = ((np.arange(frame.width) + 0.5) / cell_px).astype(np.int64)
+    return near[np.ix_(rows, cols)]
 
 
 def near_cameras(points, centres, up, radius: float) -> np.ndarray:

@@ -21,6 +21,7 @@ class ZenithSettings:
     ground_band_frac: float = 0.35  # render Gaussians within this x camera height of the ground
     max_pixels: int = 4096
     frame_radius_heights: float = 20.0  # frame over ground points within this x camera height of a camera
+    frame_cell_heights: float = 0.6  # ... over the plan cells of this side x camera height that hold ground points
     seed: int = 0
     segmentation: SegmentationSettings = SegmentationSettings()
 

@@ -17,7 +17,7 @@ from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
 from ..splat.views import camera_poses, load_reconstruction, sparse_points
-from .frame import make_frame, near_cameras
+from .frame import make_frame, near_cameras, seen_ground_mask
 from .png import write_rgba_png
 from .segment import segment_ground
 from .settings import ZenithSettings
@@ -67,10 +67,12 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
     cam_height = float(np.median(vertical.camera_heights))
     ground = xyz[vertical.ground_mask]
     ground = ground[near_cameras(ground, centres, vertical.up, settings.frame_radius_heights * cam_height)]
-    frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, pixel_m / provisional.metres_per_unit)
+    cell = settings.frame_cell_heights * cam_height
+    frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, pixel_m / provisional.metres_per_unit,
+                       cell)
     if max(frame.width, frame.height) > settings.max_pixels:
         factor = max(frame.width, frame.height) / settings.max_pixels
-        frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, frame.units_per_pixel * factor)
+        frame = make_frame(vertical.up, vertical.ground_offset, ground, centres, frame.units_per_pixel * factor, cell)
     cloud = read_ply(splat_ply)
     height = frame.model_to_pixel(cloud.means)[:, 2]
     keep = np.abs(height) < settings.ground_band_frac * cam_height
@@ -84,8 +86,10 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
         colours = sh_to_rgb(torch.tensor(cloud.sh[keep]), down, degree)
         out_rgb, alpha, _, _ = rasterize(means, torch.tensor(cloud.quats[keep]), torch.tensor(cloud.log_scales[keep]),
                                          torch.tensor(cloud.logit_opacities[keep]), colours, camera)
-    rgba = np.dstack([np.clip(out_rgb.numpy() / np.maximum(alpha.numpy(), 1e-6)[..., None], 0, 1) * 255,
-                      alpha.numpy() * 255]).astype(np.uint8)
+    seen = seen_ground_mask(frame, ground, cell)
+    colour = np.clip(out_rgb.numpy() / np.maximum(alpha.numpy(), 1e-6)[..., None], 0, 1)
+    alpha = alpha.numpy() * seen
+    rgba = np.dstack([colour * 255, alpha * 255]).astype(np.uint8)
     write_rgba_png(png_out, rgba)
     write_rgba_png(points_png_out, render_points(frame, xyz, (rgb * 255).astype(np.uint8)))
     report = {"vertical": {"up_model": vertical.up, "method": vertical.method, "conditioning": vertical.conditioning,
@@ -101,7 +105,8 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
               "provisional_scale": provisional.as_dict(), "pixel_m_target": pixel_m,
               "rendered_gaussians": int(keep.sum()), "of_gaussians": len(cloud),
               "ground_band_units": settings.ground_band_frac * cam_height,
-              "coverage": float((alpha.numpy() > 0.5).mean()), "seconds": time.perf_counter() - t0}
+              "seen_ground_fraction": float(seen.mean()), "coverage": float((alpha > 0.5).mean()),
+              "seconds": time.perf_counter() - t0}
     write_json(json_out, report)
     log.info("zenith: up by %s, %d ground points, %dx%d px at %.3g m, %d Gaussians rendered", vertical.method,
              vertical.ground_mask.sum(), frame.width, frame.height, pixel_m, keep.sum())
