@@ -244,7 +244,8 @@ def test_without_weights_the_default_path_is_unchanged(config, monkeypatch):
     points, centres, R, _, _, _ = _world()
     # params of the default config hold no learned-backend key
     assert set(zenith_settings(config)) == {"camera_height_m", "pixel_gsd_fraction", "default_pixel_m",
-                                            "ground_band_frac", "max_pixels", "frame_radius_heights", "seed"}
+                                            "ground_band_frac", "max_pixels", "frame_radius_heights",
+                                            "frame_cell_heights", "seed"}
     assert set(metric_settings(config)) == {"backend", "camera_height_m", "height_tolerance", "known_metres_per_unit"}
     assert zenith_settings_from(zenith_settings(config)).segmentation == SegmentationSettings()
     before = find_vertical(points, centres, R, np.random.default_rng(0))
