@@ -3,6 +3,7 @@ between zenith pixels and the model frame (and back)."""
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -57,6 +58,12 @@ class ZenithFrame:
 MIN_POINTS_PER_CELL = 3  # a plan cell with fewer ground points is a stray point, not ground seen
 
 
+def _seen_cells(xy: np.ndarray, cell: float) -> np.ndarray:
+    """(K, 2) integer indices of the ``cell``-sided squares holding MIN_POINTS_PER_CELL of the (N, 2) ``xy``."""
+    cells, counts = np.unique(np.floor(xy / cell).astype(np.int64), axis=0, return_counts=True)
+    return cells[counts >= MIN_POINTS_PER_CELL]
+
+
 def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, cell_units, radius_pct=98.0,
                margin=1.1) -> ZenithFrame:
     """Frame over the ground the points show; extent from the ``radius_pct`` radius of the
@@ -69,9 +76,8 @@ def make_frame(up, ground_offset, ground_points, centres, units_per_pixel, cell_
     The cameras' plan positions count too, as before."""
     up = up / np.linalg.norm(up)
     plan_basis = np.linalg.svd(np.eye(3) - np.outer(up, up))[0][:, :2]  # two unit vectors across up
-    cells, counts = np.unique(np.floor(np.asarray(ground_points, float).reshape(-1, 3) @ plan_basis / cell_units),
-                              axis=0, return_counts=True)
-    seen = np.vstack([(cells[counts >= MIN_POINTS_PER_CELL] + 0.5) * cell_units @ plan_basis.T,
+    cells = _seen_cells(np.asarray(ground_points, float).reshape(-1, 3) @ plan_basis, cell_units)
+    seen = np.vstack([(cells + 0.5) * cell_units @ plan_basis.T,
                       np.asarray(centres, float).reshape(-1, 3) @ plan_basis @ plan_basis.T])  # on the plane through 0
     centroid = seen.mean(0) + ground_offset * up
     rel = seen - seen.mean(0)
@@ -90,17 +96,11 @@ def seen_ground_mask(frame: ZenithFrame, ground_points, cell_units: float) -> np
     floaters and far trees a top-down render shows there matched the tile in wrong places."""
     cell_px = cell_units / frame.units_per_pixel
     shape = (int(np.ceil(frame.height / cell_px)) + 1, int(np.ceil(frame.width / cell_px)) + 1)
-    pix = frame.model_to_pixel(np.asarray(ground_points, float).reshape(-1, 3))[:, :2]
-    col, row = np.floor(pix[:, 0] / cell_px).astype(np.int64), np.floor(pix[:, 1] / cell_px).astype(np.int64)
+    col, row = _seen_cells(frame.model_to_pixel(np.asarray(ground_points, float).reshape(-1, 3))[:, :2], cell_px).T
     inside = (col >= 0) & (col < shape[1]) & (row >= 0) & (row < shape[0])
-    counts = np.zeros(shape, np.int64)
-    np.add.at(counts, (row[inside], col[inside]), 1)
-    occupied = counts >= MIN_POINTS_PER_CELL
-    padded = np.pad(occupied, 1)
-    near = np.zeros_like(occupied)
-    for dr in (0, 1, 2):
-        for dc in (0, 1, 2):
-            near |= padded[dr:dr + shape[0], dc:dc + shape[1]]
+    occupied = np.zeros(shape, np.uint8)
+    occupied[row[inside], col[inside]] = 1
+    near = cv2.dilate(occupied, np.ones((3, 3), np.uint8)) > 0
     rows = ((np.arange(frame.height) + 0.5) / cell_px).astype(np.int64)
     cols = ((np.arange(frame.width) + 0.5) / cell_px).astype(np.int64)
     return near[np.ix_(rows, cols)]
