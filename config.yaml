@@ -23,6 +23,10 @@ sfm:
   max_num_features: 8192
   affine_shape: true           # affine-adapted SIFT: slanted ground still matches across headings
   exhaustive_max_images: 160   # above this, VLAD retrieval (+ sequential) pairs
+  pair_graph_min_images: 100   # from here to exhaustive_max_images: pairs grown from a cheap pass (sfm/matching.py)
+  prepass_features: 1024       # ... on each photo's largest-scale features, plus capture-order neighbours
+  graph_sequential_overlap: 4
+  max_graph_rounds: 20         # ... then two-hop neighbours of verified pairs, until none is new
   retrieval_k: 20
   vlad_words: 64
   sequential_overlap: 16       # 8 bent synth_area_02 (forced to retrieval) in 4 of 4 mapping runs; 16: 0 of 4

@@ -34,7 +34,8 @@ from wrivinder.config import sfm_settings  # noqa: E402
 from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
 from wrivinder.scene import check_images  # noqa: E402
 from wrivinder.sfm.features import extract  # noqa: E402
-from wrivinder.sfm.reconstruct import map_models, match_pairs, select_pairs  # noqa: E402
+from wrivinder.sfm.matching import match_scene  # noqa: E402
+from wrivinder.sfm.reconstruct import map_models  # noqa: E402
 from wrivinder.sfm.settings import SfmSettings  # noqa: E402
 from wrivinder.world2model import camera_centres, world2model  # noqa: E402
 
@@ -80,8 +81,7 @@ def main():
         tmp = Path(tmp)
         database = tmp / "database.db"
         shutil.copy(features, database)
-        pairs, method = select_pairs(names, database, settings, np.random.default_rng(settings.seed))
-        match_pairs(database, pairs, tmp / "pairs.txt", settings.threads, method == "exhaustive", settings.seed)
+        matching = match_scene(names, database, tmp, settings, np.random.default_rng(settings.seed))
         for seed in range(args.runs):
             out = tmp / f"run{seed}"
             out.mkdir()
@@ -91,12 +91,12 @@ def main():
             w = world2model(camera_centres(best), truth, len(names), 5.0)
             runs.append({"seed": seed, "registered": best.num_reg_images(), "world2model_p67_m": w.p67_m,
                          "inliers": w.inliers, "mean_reprojection_error_px": best.compute_mean_reprojection_error()})
-            print(f"{args.scene} {method} ({len(pairs)} pairs) seed {seed}: {best.num_reg_images()}/{len(names)} "
+            print(f"{args.scene} {matching.method} ({matching.pairs} pairs) seed {seed}: {best.num_reg_images()}/{len(names)} "
                   f"registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers", flush=True)
     command = f"python benchmarks/sfm_mapping_variance.py {args.scene} --runs {args.runs}" + "".join(
         f" --set {item}" for item in args.set or [])
     record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": args.scene, "command": command,
-              "overrides": overrides, "pair_selection": method, "pairs": len(pairs), "ground_truth": source,
+              "overrides": overrides, "pair_selection": matching.method, "pairs": matching.pairs, "ground_truth": source,
               "runs": runs, "machine": machine()}
     out = REPO / "benchmarks" / "results" / "sfm_variance.jsonl"
     with out.open("a") as f:

@@ -99,15 +99,18 @@ def main():
                 if side == "ours":
                     run = reconstruct(root / "images", Path(work), settings)
                     models, seconds = run.models, run.seconds
+                    pairs = {"pairs": run.matching.pairs, "pair_selection": run.matching.method,
+                             "pair_rounds": run.matching.rounds}
                 else:
                     models, seconds = plain_defaults(root / "images", Path(work), args.threads)
+                    pairs = {"pair_selection": "exhaustive"}
             scored = score_models(models, gt, images_given, settings.min_images,
                                   config["world2model"]["ransac_max_error_m"], config["seed"])
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "side": side,
                       "machine": machine(), "command": f"python benchmarks/sfm_vs_defaults.py {scene} --only {side}",
                       "images_given": images_given, "ground_truth": gt_source,
                       "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
-                      "models": scored, "seconds": seconds, "seconds_total": sum(seconds.values())}
+                      "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values())}
             with out.open("a") as fh:
                 fh.write(json.dumps(record) + "\n")
             print(json.dumps(record), flush=True)

@@ -19,6 +19,10 @@ properties:
       max_num_features: {type: integer, minimum: 100}
       affine_shape: {type: boolean}
       exhaustive_max_images: {type: integer, minimum: 2}
+      pair_graph_min_images: {type: integer, minimum: 2}
+      prepass_features: {type: integer, minimum: 64}
+      graph_sequential_overlap: {type: integer, minimum: 0}
+      max_graph_rounds: {type: integer, minimum: 1}
       retrieval_k: {type: integer, minimum: 1}
       vlad_words: {type: integer, minimum: 2}
       sequential_overlap: {type: integer, minimum: 0}

@@ -1,7 +1,7 @@
 import numpy as np
 
 from wrivinder.sfm.pairs import (exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs,
-                                 unique_pairs)
+                                 two_hop_pairs, unique_pairs)
 
 
 def test_exhaustive_and_unique():
@@ -31,3 +31,9 @@ def test_vlad_retrieval_finds_images_of_the_same_place():
     pairs = retrieval_pairs(names, descriptors, k=3, n_words=16, rng=np.random.default_rng(1))
     assert len(pairs) == 15 * 3
     assert all(a[:2] == b[:2] for a, b in pairs)
+
+
+def test_two_hop_pairs_link_photos_that_share_a_neighbour():
+    chain = [("a", "b"), ("c", "b"), ("c", "d")]
+    assert two_hop_pairs(chain) == {("a", "c"), ("b", "d")}
+    assert two_hop_pairs([("a", "b")]) == set()

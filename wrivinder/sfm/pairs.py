@@ -1,6 +1,6 @@
-"""Which image pairs to match: all of them for small scenes; for large ones, the top-k
-neighbours by a VLAD descriptor built from the scene's own SIFT features, plus sequential
-neighbours when the file names follow capture order."""
+"""Lists of image pairs to match: all of them, capture-order neighbours, the top-k neighbours
+by a VLAD descriptor built from the scene's own SIFT features, and the two-hop neighbours of
+pairs already verified (``matching`` decides which a scene gets)."""
 
 import re
 
@@ -66,4 +66,18 @@ def unique_pairs(pairs) -> list[tuple[str, str]]:
         if a != b and key not in seen:
             seen.add(key)
             out.append(key)
+    return out
+
+
+def two_hop_pairs(pairs) -> set[tuple[str, str]]:
+    """Sorted name pairs (a, c), a != c, linked through some b by ``pairs``: photos that both
+    overlap a third are the likeliest to overlap each other."""
+    neighbours: dict[str, set] = {}
+    for a, b in pairs:
+        neighbours.setdefault(a, set()).add(b)
+        neighbours.setdefault(b, set()).add(a)
+    out = set()
+    for linked in neighbours.values():
+        ordered = sorted(linked)
+        out.update((a, c) for i, a in enumerate(ordered) for c in ordered[i + 1:])
     return out

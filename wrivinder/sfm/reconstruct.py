@@ -16,46 +16,12 @@ from ..io import atomic_dir, write_json
 from ..progress import Progress
 from ..scene import check_images
 from .features import extract
+from .matching import MatchReport, match_scene
 from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
 from .upright import upright_folder
-from .pairs import exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs, unique_pairs
 
 log = logging.getLogger(__name__)
-
-
-def select_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str]:
-    if len(names) <= settings.exhaustive_max_images:
-        return exhaustive_pairs(names), "exhaustive"
-    db = pycolmap.Database.open(str(database))
-    by_name = {img.name: img.image_id for img in db.read_all_images()}
-    descriptors = [np.asarray(db.read_descriptors(by_name[n]).data) for n in names]
-    db.close()
-    pairs = retrieval_pairs(names, descriptors, settings.retrieval_k, settings.vlad_words, rng)
-    method = f"vlad_top{settings.retrieval_k}"
-    if names_look_sequential(names):
-        pairs += sequential_pairs(names, settings.sequential_overlap)
-        method += f"+sequential{settings.sequential_overlap}"
-    return unique_pairs(pairs), method
-
-
-def match_pairs(database, pairs, pairs_file: Path, threads: int, exhaustive: bool, seed: int):
-    """Match and verify ``pairs`` (all of them at once when ``exhaustive``) into ``database``.
-
-    Verification's RANSAC is seeded: unseeded, which weak pairs pass changes from run to run."""
-    matching = pycolmap.FeatureMatchingOptions()
-    matching.num_threads = threads
-    verification = pycolmap.TwoViewGeometryOptions()
-    verification.ransac.random_seed = seed
-    if exhaustive:
-        pycolmap.match_exhaustive(database, matching_options=matching, verification_options=verification,
-                                  device=pycolmap.Device.cpu)
-        return
-    pairs_file.write_text("".join(f"{a} {b}\n" for a, b in pairs))
-    pairing = pycolmap.ImportedPairingOptions()
-    pairing.match_list_path = pairs_file
-    pycolmap.match_image_pairs(database, matching_options=matching, pairing_options=pairing,
-                               verification_options=verification, device=pycolmap.Device.cpu)
 
 
 def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
@@ -93,8 +59,7 @@ class SfmRun:
     names: list[str]
     models: list[pycolmap.Reconstruction]
     cameras: list[dict]
-    pairs: int
-    pair_selection: str
+    matching: MatchReport
     verified_pairs: int
     cross_pairs: list[dict]  # verified photo pairs across models (``models.cross_model_pairs``)
     turned: list[str]  # photos turned upright from their EXIF orientation
@@ -118,14 +83,14 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     log.info("features: %d photos, %d camera group(s) in %.1f s", len(names), len(cameras), seconds["features"])
 
     t = time.perf_counter()
-    pairs, pair_method = select_pairs(names, database, settings, rng)
-    with Progress(f"sfm matching of {len(pairs)} pairs ({pair_method})"):
-        match_pairs(database, pairs, work / "pairs.txt", settings.threads, pair_method == "exhaustive", settings.seed)
+    with Progress(f"sfm matching of {len(names)} photos"):
+        matching = match_scene(names, database, work, settings, rng)
     db = pycolmap.Database.open(str(database))
     verified = db.num_verified_image_pairs()
     db.close()
     seconds["matching"] = time.perf_counter() - t
-    log.info("matching: %d pairs (%s), %d verified in %.1f s", len(pairs), pair_method, verified, seconds["matching"])
+    log.info("matching: %d pairs (%s, %d round(s)), %d verified in %.1f s", matching.pairs, matching.method,
+             matching.rounds, verified, seconds["matching"])
 
     t = time.perf_counter()
     with Progress(f"sfm mapping ({settings.mapper})"):
@@ -138,7 +103,7 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
              seconds["mapping"])
     cross = cross_model_pairs(database, models)
-    return SfmRun(names, models, cameras, len(pairs), pair_method, verified, cross, turned, seconds)
+    return SfmRun(names, models, cameras, matching, verified, cross, turned, seconds)
 
 
 def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels_out=None) -> dict:
@@ -175,7 +140,9 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels
               "models_found": [m.num_reg_images() for m in run.models], "models": models,
               "min_model_images": settings.min_model_images,
               "images_in_geolocated_models": in_geolocated, "cross_model_pairs": run.cross_pairs,
-              "pairs": run.pairs, "pair_selection": run.pair_selection, "verified_pairs": run.verified_pairs,
+              "pairs": run.matching.pairs, "pair_selection": run.matching.method,
+              "pair_rounds": run.matching.rounds, "prepass_pairs": run.matching.prepass_pairs,
+              "prepass_verified": run.matching.prepass_verified, "verified_pairs": run.verified_pairs,
               "cameras": run.cameras, "exif_turned": run.turned, "mapper": settings.mapper, "seconds": run.seconds,
               "seconds_total": sum(run.seconds.values())}
     write_json(report_out, report)

@@ -13,6 +13,12 @@ class SfmSettings:
     # neighbour 13 -> 3; extraction and matching take 25-90 % longer (benchmarks/README.md).
     affine_shape: bool = True
     exhaustive_max_images: int = 120
+    # From this many photos up to exhaustive_max_images, pairs are grown from a reduced-feature
+    # pass instead of all matched (sfm/matching.py): on V2 matching 499 -> 208 s, 127 -> 126 photos.
+    pair_graph_min_images: int = 100
+    prepass_features: int = 1024
+    graph_sequential_overlap: int = 4
+    max_graph_rounds: int = 20
     retrieval_k: int = 20
     vlad_words: int = 64
     sequential_overlap: int = 16

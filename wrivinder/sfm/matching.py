@@ -1,0 +1,163 @@
+"""Which photo pairs are matched, and matching them into the COLMAP database.
+
+Up to ``pair_graph_min_images`` photos every pair is matched. Above that, and up to
+``exhaustive_max_images``, matching all pairs wastes most of its time: on V2 (150 photos of
+a walk, not ours) 805 of 11,175 pairs verify, and matching them all takes 80 % of SfM. So
+the pairs are grown instead: a cheap exhaustive pass on each photo's ``prepass_features``
+largest-scale keypoints (in a copy of the database) and the next few photos in capture
+order seed the graph; the pairs verified so far propose their two-hop neighbours (two
+photos that both see a third often see each other), which are matched next, until no new
+pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all-pairs
+matching verifies, every photo with any verified pair among them (benchmarks/README.md).
+Above ``exhaustive_max_images``, VLAD retrieval plus sequential neighbours.
+"""
+
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2  # noqa: F401  (before pycolmap)
+import numpy as np
+import pycolmap
+
+from .pairs import (
+    exhaustive_pairs,
+    names_look_sequential,
+    retrieval_pairs,
+    sequential_pairs,
+    two_hop_pairs,
+    unique_pairs,
+)
+from .settings import SfmSettings
+
+
+@dataclass
+class MatchReport:
+    """What the matching did, for sfm.json."""
+    pairs: int  # pairs matched with every feature
+    method: str
+    rounds: int = 1  # graph growth rounds (1 for a fixed pair list)
+    prepass_pairs: int = 0  # pairs matched on the reduced features only
+    prepass_verified: int = 0
+
+
+def _verification(seed: int) -> pycolmap.TwoViewGeometryOptions:
+    """Seeded: unseeded RANSAC changes which weak pairs pass from run to run."""
+    verification = pycolmap.TwoViewGeometryOptions()
+    verification.ransac.random_seed = seed
+    return verification
+
+
+def _matching(threads: int) -> pycolmap.FeatureMatchingOptions:
+    matching = pycolmap.FeatureMatchingOptions()
+    matching.num_threads = threads
+    return matching
+
+
+def match_all(database, threads: int, seed: int) -> None:
+    pycolmap.match_exhaustive(database, matching_options=_matching(threads), verification_options=_verification(seed),
+                              device=pycolmap.Device.cpu)
+
+
+def match_listed(database, pairs, pairs_file: Path, threads: int, seed: int) -> None:
+    """Match and verify the name pairs ``pairs`` into ``database``."""
+    pairs_file.write_text("".join(f"{a} {b}\n" for a, b in pairs))
+    pairing = pycolmap.ImportedPairingOptions()
+    pairing.match_list_path = pairs_file
+    pycolmap.match_image_pairs(database, matching_options=_matching(threads), pairing_options=pairing,
+                               verification_options=_verification(seed), device=pycolmap.Device.cpu)
+
+
+def verified_pairs(database) -> set[tuple[str, str]]:
+    """Name pairs (sorted) whose two-view geometry passed verification."""
+    db = pycolmap.Database.open(str(database))
+    try:
+        name_of = {img.image_id: img.name for img in db.read_all_images()}
+        pair_ids, inliers = db.read_two_view_geometry_num_inliers()
+    finally:
+        db.close()
+    minimum = _verification(0).min_num_inliers
+    out = set()
+    for pair_id, n in zip(pair_ids, inliers):
+        if n >= minimum:
+            a, b = (name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id))
+            out.add((a, b) if a < b else (b, a))
+    return out
+
+
+def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:
+    """Indices (ascending) of the ``n`` keypoints of largest scale: the most repeatable
+    across viewpoints, and the ones a coarse look at the photo would see. Columns are
+    COLMAP's x, y then scale/orientation (4) or the affine frame a11, a12, a21, a22 (6)."""
+    if keypoints.shape[1] == 6:
+        scale = np.abs(keypoints[:, 2] * keypoints[:, 5] - keypoints[:, 3] * keypoints[:, 4])
+    else:
+        scale = keypoints[:, 2]
+    return np.sort(np.argsort(-scale, kind="stable")[:n])
+
+
+def write_reduced_database(database, reduced, n_features: int) -> None:
+    """A copy of ``database`` in which each photo keeps its ``n_features`` largest-scale features."""
+    shutil.copy(database, reduced)
+    db = pycolmap.Database.open(str(reduced))
+    try:
+        ids = [img.image_id for img in db.read_all_images()]
+        features = {i: (np.asarray(db.read_keypoints(i)), db.read_descriptors(i)) for i in ids}
+        db.clear_keypoints()
+        db.clear_descriptors()
+        for i, (keypoints, descriptors) in features.items():
+            keep = largest_scale(keypoints, n_features)
+            db.write_keypoints(i, keypoints[keep].astype(np.float32))
+            db.write_descriptors(i, pycolmap.FeatureDescriptors(descriptors.type, np.asarray(descriptors.data)[keep]))
+    finally:
+        db.close()
+
+
+def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchReport:
+    """Seed with the reduced-feature pass (and capture-order neighbours), then match the
+    two-hop neighbours of the verified pairs until none is new."""
+    reduced = work / "prepass.db"
+    write_reduced_database(database, reduced, settings.prepass_features)
+    match_all(reduced, settings.threads, settings.seed)
+    seed = verified_pairs(reduced)
+    prepass_verified = len(seed)
+    reduced.unlink()
+    method = f"prepass{settings.prepass_features}"
+    if names_look_sequential(names) and settings.graph_sequential_overlap:
+        seed |= set(unique_pairs(sequential_pairs(names, settings.graph_sequential_overlap)))
+        method += f"+sequential{settings.graph_sequential_overlap}"
+    matched, new, rounds = set(), seed, 0
+    while new and rounds < settings.max_graph_rounds:
+        rounds += 1
+        match_listed(database, sorted(new), work / f"pairs{rounds}.txt", settings.threads, settings.seed)
+        matched |= new
+        new = two_hop_pairs(verified_pairs(database)) - matched
+    return MatchReport(len(matched), method + "+two_hop", rounds, len(exhaustive_pairs(names)), prepass_verified)
+
+
+def retrieved_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str]:
+    """VLAD top-k neighbours, plus capture-order neighbours when the names follow it."""
+    db = pycolmap.Database.open(str(database))
+    try:
+        by_name = {img.name: img.image_id for img in db.read_all_images()}
+        descriptors = [np.asarray(db.read_descriptors(by_name[n]).data) for n in names]
+    finally:
+        db.close()
+    pairs = retrieval_pairs(names, descriptors, settings.retrieval_k, settings.vlad_words, rng)
+    method = f"vlad_top{settings.retrieval_k}"
+    if names_look_sequential(names):
+        pairs += sequential_pairs(names, settings.sequential_overlap)
+        method += f"+sequential{settings.sequential_overlap}"
+    return unique_pairs(pairs), method
+
+
+def match_scene(names, database, work: Path, settings: SfmSettings, rng) -> MatchReport:
+    """Match the photos' pairs by the method their number calls for (module docstring)."""
+    if len(names) > settings.exhaustive_max_images:
+        pairs, method = retrieved_pairs(names, database, settings, rng)
+        match_listed(database, pairs, work / "pairs.txt", settings.threads, settings.seed)
+        return MatchReport(len(pairs), method)
+    if len(names) >= settings.pair_graph_min_images:
+        return grow_pairs(database, names, work, settings)
+    match_all(database, settings.threads, settings.seed)
+    return MatchReport(len(exhaustive_pairs(names)), "exhaustive")
