@@ -64,5 +64,6 @@ def test_grown_pairs_find_what_all_pairs_verify(tiny_scene, tmp_path):
         verified[grow] = verified_pairs(database)
     assert report.method.startswith("prepass256") and report.rounds >= 1
     assert report.prepass_pairs == 153 and report.pairs <= 0.6 * 153 and report.prepass_verified > 0
+    assert len(verified[False]) <= 66  # the pairs with a photo of elsewhere are matched but fail
     assert verified[True] <= verified[False]
     assert len(verified[True]) >= 0.9 * len(verified[False])

@@ -16,7 +16,7 @@ from ..io import atomic_dir, write_json
 from ..progress import Progress
 from ..scene import check_images
 from .features import extract
-from .matching import MatchReport, match_scene
+from .matching import MatchReport, match_scene, verified_pairs
 from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
 from .upright import upright_folder
@@ -85,9 +85,7 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     t = time.perf_counter()
     with Progress(f"sfm matching of {len(names)} photos"):
         matching = match_scene(names, database, work, settings, rng)
-    db = pycolmap.Database.open(str(database))
-    verified = db.num_verified_image_pairs()
-    db.close()
+    verified = len(verified_pairs(database))  # the database's own count includes the pairs that failed
     seconds["matching"] = time.perf_counter() - t
     log.info("matching: %d pairs (%s, %d round(s)), %d verified in %.1f s", matching.pairs, matching.method,
              matching.rounds, verified, seconds["matching"])
