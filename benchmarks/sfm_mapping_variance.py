@@ -91,8 +91,8 @@ def main():
             w = world2model(camera_centres(best), truth, len(names), 5.0)
             runs.append({"seed": seed, "registered": best.num_reg_images(), "world2model_p67_m": w.p67_m,
                          "inliers": w.inliers, "mean_reprojection_error_px": best.compute_mean_reprojection_error()})
-            print(f"{args.scene} {matching.method} ({matching.pairs} pairs) seed {seed}: {best.num_reg_images()}/{len(names)} "
-                  f"registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers", flush=True)
+            print(f"{args.scene} {matching.method} ({matching.pairs} pairs) seed {seed}: "
+                  f"{best.num_reg_images()}/{len(names)} registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers", flush=True)
     command = f"python benchmarks/sfm_mapping_variance.py {args.scene} --runs {args.runs}" + "".join(
         f" --set {item}" for item in args.set or [])
     record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": args.scene, "command": command,

@@ -68,21 +68,23 @@ def match_listed(database, pairs, pairs_file: Path, threads: int, seed: int) -> 
                                verification_options=_verification(seed), device=pycolmap.Device.cpu)
 
 
-def verified_pairs(database) -> set[tuple[str, str]]:
-    """Name pairs (sorted) whose two-view geometry passed verification."""
+def pair_inliers(database) -> list[tuple[str, str, int]]:
+    """(name a, name b, two-view inliers) of every matched pair in ``database``, failed ones
+    included (0 or a few inliers)."""
     db = pycolmap.Database.open(str(database))
     try:
         name_of = {img.image_id: img.name for img in db.read_all_images()}
         pair_ids, inliers = db.read_two_view_geometry_num_inliers()
     finally:
         db.close()
+    return [(*(name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id)), int(n))
+            for pair_id, n in zip(pair_ids, inliers)]
+
+
+def verified_pairs(database) -> set[tuple[str, str]]:
+    """Name pairs (sorted) whose two-view geometry passed verification."""
     minimum = _verification(0).min_num_inliers
-    out = set()
-    for pair_id, n in zip(pair_ids, inliers):
-        if n >= minimum:
-            a, b = (name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id))
-            out.add((a, b) if a < b else (b, a))
-    return out
+    return {(a, b) if a < b else (b, a) for a, b, n in pair_inliers(database) if n >= minimum}
 
 
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:

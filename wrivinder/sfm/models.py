@@ -15,6 +15,7 @@ import cv2  # noqa: F401  (before pycolmap)
 import pycolmap
 
 from ..io import atomic_dir
+from .matching import pair_inliers
 
 # enough to judge agreement; a split walk can share hundreds of weak pairs
 MAX_PAIRS_PER_MODEL_PAIR = 20
@@ -33,28 +34,21 @@ def cross_model_pairs(database, models: list[pycolmap.Reconstruction]) -> list[d
     for k, rec in enumerate(models):
         for name in model_image_names(rec):
             models_of.setdefault(name, set()).add(k)
-    db = pycolmap.Database.open(str(database))
-    try:
-        name_of = {img.image_id: img.name for img in db.read_all_images()}
-        pair_ids, inliers = db.read_two_view_geometry_num_inliers()
-    finally:
-        db.close()
     by_models: dict[tuple, list] = {}
     for name, ks in models_of.items():
         for ka in ks:
             for kb in ks:
                 if ka < kb:
                     by_models.setdefault((ka, kb), []).append((name, name, None))
-    for pair_id, count in zip(pair_ids, inliers):
-        a, b = (name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id))
+    for a, b, count in pair_inliers(database):
         if count <= 0:
             continue
         for ka in models_of.get(a, ()):
             for kb in models_of.get(b, ()):
                 if ka < kb:
-                    by_models.setdefault((ka, kb), []).append((a, b, int(count)))
+                    by_models.setdefault((ka, kb), []).append((a, b, count))
                 elif kb < ka:
-                    by_models.setdefault((kb, ka), []).append((b, a, int(count)))
+                    by_models.setdefault((kb, ka), []).append((b, a, count))
     pairs = []
     for (ka, kb), found in sorted(by_models.items()):
         shared = sorted(p for p in found if p[2] is None)
