@@ -94,6 +94,9 @@ dtm:
   work_gsd_m: 0.3              # both images resampled to this many metres per pixel
   rotations: 36                # angles over the full turn (10 degree steps)
   scales: [0.8, 0.9, 1.0, 1.1, 1.2]  # x the metric stage's footprint (its scale is approximate: ~14 % off on synth_area_02)
+  scale_check_range: [0.5, 2.0]  # a coarse search over this wide range checks the footprint's scale (a wrong camera height)
+  scale_check_steps: 15        # factors in it, evenly in log scale (0: no check)
+  scale_check_gsd_m: 0.6       # the check's matching resolution
   heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy (coarser where it would pass max_heatmap_mb)
   max_heatmap_mb: 64
   max_score_mb: 1024           # larger NCC score volumes are reduced as computed: a 1 km tile at 0.3 m fits in 4 GB
@@ -138,7 +141,8 @@ geolocate:
     agree_m: 5.0               # the two renders' best placements closer than this (and agree_deg) agree
     agree_deg: 10.0
     margin_full: 0.05          # objective lead over the next distinct candidate that counts as clear
-    edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge
+    edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge ...
+    scale_dispute_ratio: 1.1   # ... or when the dtm's wide-scale check scores 10 % better outside the range
     min_confidence: 0.6        # below this: ambiguous (two renders that disagree give at most 0.5)
   merge:                       # a scene's SfM models geolocated on their own check each other
     agree_m: 30.0              # models agree when the photos linking them are placed this close (median)

@@ -124,6 +124,9 @@ properties:
       prior_step_deg: {type: number, exclusiveMinimum: 0}
       prior_min_coherence: {type: number, minimum: 0, maximum: 1}
       scales: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      scale_check_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}}
+      scale_check_steps: {type: integer, minimum: 0}
+      scale_check_gsd_m: {type: number, exclusiveMinimum: 0}
       heatmap_stride_px: {type: integer, minimum: 1}
       max_heatmap_mb: {type: integer, minimum: 1}
       max_score_mb: {type: integer, minimum: 1}
@@ -202,6 +205,7 @@ properties:
           agree_deg: {type: number, exclusiveMinimum: 0}
           margin_full: {type: number, exclusiveMinimum: 0}
           edge_factor: {type: number, minimum: 0, maximum: 1}
+          scale_dispute_ratio: {type: number, minimum: 1}
           min_confidence: {type: number, minimum: 0, maximum: 1}
       merge:
         type: object

@@ -58,3 +58,24 @@ def test_candidates_come_from_every_render_of_dtm_json():
     assert [(c.source, c.rank) for c in got] == [("ortho", 0), ("ortho", 1), ("ortho", 2), ("splat", 0)]
     assert got[0].scale_factor == 0.9
     assert [c.source for c in candidates_from_dtm({"best": peak, "peaks": [peak]}, 3)] == ["splat", "splat"]
+
+
+def scale_check(outside, band, factor=1.5):
+    spot = {"centre_px": [0.0, 0.0], "rotation_deg": 0.0}
+    return {"checked": True, "outside_best": {**spot, "scale_factor": factor, "score": outside},
+            "band_best": {**spot, "scale_factor": 1.0, "score": band}, "outside_to_band": outside / band,
+            "apart_m": 140.0}
+
+
+def test_a_wide_scale_check_that_prefers_another_scale_makes_a_clear_placement_ambiguous():
+    # a wrong camera height: both renders agree, clearly, on a place within the band, but the
+    # tile matches far better at x1.5 (V2 given 1.1 m for 1.65 m)
+    cands = ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40), cand("splat", 0, 101, 100, 0.5))
+    s = VerdictSettings()
+    _, disputed = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.69, 0.55)})
+    assert disputed["verdict"] == "ambiguous" and disputed["evidence"]["scale_disputed_by"] == ["ortho", "splat"]
+    assert any("camera height" in d and "x1.50" in d for d in disputed["doubts"])
+    # a check that finds nothing better outside, or only a little better, leaves it placed
+    _, kept = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.52, 0.77), "splat": scale_check(0.55, 0.52),
+                                            "none": {"checked": False}})
+    assert kept["verdict"] == "placed" and kept["evidence"]["scale_disputed_by"] == []

@@ -175,7 +175,7 @@ def dtm_settings(config: dict) -> dict:
     section = dict(config["dtm"])
     network = vars(_pick(NetworkSettings, section.pop("network", {})))
     train = vars(_pick(TrainSettings, section.pop("train", {})))
-    for key in ("scales", "sources"):
+    for key in ("scales", "sources", "scale_check_range"):
         if key in section:
             section[key] = tuple(section[key])
     return {**vars(_pick(DtmSettings, section, seed=config["seed"])), "network": network, "train": train}

@@ -20,6 +20,7 @@ from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks
 from .picture import heatmap_picture
+from .scale_check import judge_profile, scale_profile, wide_scales
 from .scores import ScoreMaps
 from .settings import DtmSettings
 from .window import Pooler, apply_prior, pooled_heatmap, prior_mask
@@ -95,7 +96,26 @@ def _source_result(name, rgba, sat, gsd, sat_per_zen, settings: DtmSettings) -> 
     report = {"source": name, "best": best.as_dict(), "peaks": others, "confidence": confidence(peaks),
               "coverage": float((rgba[..., 3] > 127).mean()),
               "rotations_deg": maps.rotations_deg, "scale_factors": maps.scale_factors, **info}
+    if settings.scale_check_steps > 0:
+        report["scale_check"] = check_scale(name, rgba, sat, gsd, sat_per_zen, maps.rotations_deg, settings)
     return {"peaks": peaks, "heat": heat, "report": report}
+
+
+def check_scale(name, rgba, sat, gsd, sat_per_zen, rotations_deg, settings: DtmSettings) -> dict:
+    """The coarse wide-scale search of one render (:mod:`.scale_check`), logged."""
+    t0 = time.perf_counter()
+    factors = wide_scales(*settings.scale_check_range, settings.scale_check_steps)
+    backend = settings.backend if settings.backend in MODES else "ncc_auto"  # coarse: NCC for every matcher
+    with Progress(f"scale check ({name})", len(factors) * len(rotations_deg), "templates") as progress:
+        profile = scale_profile(sat.rgb, sat.valid, rgba, sat_per_zen, gsd, factors, rotations_deg,
+                                settings.scale_check_gsd_m, backend, progress)
+    check = {**judge_profile(profile, settings.scales, gsd), "work_gsd_m": settings.scale_check_gsd_m,
+             "seconds": time.perf_counter() - t0}
+    if check["checked"]:
+        log.info("dtm scale check on the %s render: best x%.2f (%.3f), best within the searched scales x%.2f "
+                 "(%.3f), %.0f m apart", name, check["outside_best"]["scale_factor"], check["outside_best"]["score"],
+                 check["band_best"]["scale_factor"], check["band_best"]["score"], check["apart_m"])
+    return check
 
 
 def source_agreement(a: dict, b: dict, gsd: float) -> dict:

@@ -6,8 +6,11 @@ reach there. A right placement tends to (1) be found by both renders, which shar
 geometry but not the pixels, (2) stand clear of the next distinct candidate of its own
 render after refinement, and (3) sit inside the searched scale range: a best peak at the
 edge of the range means the search wanted a scale it was not allowed, the mark of a
-match to the wrong place. The search's own peak-to-second ratio cannot tell by itself
-(wrong walks and right entrances score alike), so the verdict rests on these three."""
+match to the wrong place. A fourth reads the scale from the tile: where the dtm stage's
+coarse wide-scale search (:mod:`~wrivinder.dtm.scale_check`) matches clearly better outside
+the searched band, the footprint's scale (the camera height) is wrong, and a placement
+within the band, however clear, is a match elsewhere. The search's own peak-to-second ratio
+cannot tell by itself (wrong walks and right entrances score alike)."""
 
 from dataclasses import dataclass
 
@@ -72,9 +75,17 @@ def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSetting
     return error["centre_error_m"] <= settings.agree_m and error["rotation_error_deg"] <= settings.agree_deg
 
 
-def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings) -> tuple[Candidate, dict]:
+def disputed_scales(scale_checks: dict, ratio: float) -> dict:
+    """The renders whose wide-scale check prefers a scale outside the searched band by
+    ``ratio`` or more: source -> that check."""
+    return {n: c for n, c in (scale_checks or {}).items()
+            if c and c.get("checked") and c["outside_to_band"] >= ratio}
+
+
+def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings,
+          scale_checks: dict | None = None) -> tuple[Candidate, dict]:
     """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
-    evidence and a confidence in [0, 1]."""
+    evidence and a confidence in [0, 1]. ``scale_checks``: source -> its dtm.json scale check."""
     best_of = {}
     for c in ranked:
         best_of.setdefault(c.source, c)
@@ -86,18 +97,26 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     margin = chosen.objective - rivals[0].objective if rivals else float("inf")
     lo, hi = min(scale_range), max(scale_range)
     at_edge = len(scale_range) > 1 and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
+    disputed = disputed_scales(scale_checks, settings.scale_dispute_ratio)
     evidence = {"sources_agree": bool(agreed) if len(best_of) > 1 else None,
                 "margin": float(margin), "margin_full": settings.margin_full,
-                "scale_at_range_edge": bool(at_edge)}
+                "scale_at_range_edge": bool(at_edge), "scale_disputed_by": sorted(disputed)}
     terms = [min(1.0, max(0.0, margin / settings.margin_full))]
     if evidence["sources_agree"] is not None:
         terms.append(1.0 if agreed else 0.0)
-    confidence = float(np.mean(terms)) * (settings.edge_factor if at_edge else 1.0)
+    confidence = float(np.mean(terms)) * (settings.edge_factor if at_edge or disputed else 1.0)
     reasons = []
     if evidence["sources_agree"] is False:
         reasons.append("the ground mosaic and the splat render put the scene in different places")
     if at_edge:
         reasons.append(f"the best match wants a scale at the edge of the searched range (x{chosen.scale_factor:.2f})")
+    for name, check in disputed.items():
+        out, band = check["outside_best"], check["band_best"]
+        away = np.hypot(*np.subtract(out["centre_px"], chosen.placement.centre_px)) * gsd
+        reasons.append(f"the {name} render matches the tile better at x{out['scale_factor']:.2f} the footprint's "
+                       f"scale ({out['score']:.2f} against {band['score']:.2f} at x{lo:.2f}-x{hi:.2f}), "
+                       f"{away:.0f} m from the placement kept: is the camera height right "
+                       f"(metric.camera_height_m, scene.yaml)?")
     if margin < settings.margin_full:
         reasons.append(f"the next distinct candidate scores within {margin:.3f} of the best after refinement")
     verdict = "placed" if confidence >= settings.min_confidence else "ambiguous"

@@ -1,0 +1,71 @@
+"""Is the footprint's scale right? A check from the tile itself.
+
+The placement search looks only in a band of scales around the metric stage's footprint
+(x0.8-1.2). A wrong camera height moves the true placement out of that band, and the band's
+best is then a match to the wrong place that both renders can agree on, since they share the
+model's scale (V2 with 1.1 m given for 1.65 m: 147 m off, yet clear). A coarse search over a
+wide range of scales sees the true match where the band cannot: its best lies outside the
+band and scores clearly above the band's own best. That is the evidence a verdict needs,
+and it costs a fraction of the search (coarser pixels)."""
+
+import numpy as np
+
+from .images import fill_off_ground, resample_tile
+from .ncc import NccSearch, channel_weights
+
+
+def wide_scales(lo: float, hi: float, steps: int) -> np.ndarray:
+    """``steps`` factors spaced evenly in log scale from ``lo`` to ``hi``."""
+    return np.exp(np.linspace(np.log(lo), np.log(hi), steps))
+
+
+def _fits(rgba, base_scale: float, tile_shape) -> bool:
+    """Whether the render's ground, at this working scale, is no larger than the tile."""
+    ys, xs = np.nonzero(rgba[..., 3] > 127)
+    return ((xs.max() - xs.min() + 1) * base_scale <= tile_shape[1]
+            and (ys.max() - ys.min() + 1) * base_scale <= tile_shape[0])
+
+
+def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float, factors, rotations_deg,
+                  work_gsd_m: float, backend: str, progress=None) -> list[dict]:
+    """The best placement at each scale factor (over rotations and centres) of a coarse NCC
+    search; factors whose render would be larger than the tile are left out."""
+    work_per_sat = sat_gsd_m / work_gsd_m
+    tile = resample_tile(sat_rgb, work_per_sat)
+    valid = np.ones(sat_rgb.shape[:2], bool) if sat_valid is None else sat_valid
+    tile_valid = resample_tile(valid.astype(np.uint8) * 255, work_per_sat) > 0.5
+    tile = fill_off_ground(tile, tile_valid)
+    base = sat_per_zen * work_per_sat
+    usable = [float(f) for f in factors if _fits(rgba, base * f, tile.shape[:2])]
+    if not usable:
+        return []
+    search = NccSearch(tile, rgba, base, rotations_deg, usable, channel_weights(backend, rgba), tile_valid)
+    profile = []
+    for si, factor in enumerate(usable):
+        best, where = -np.inf, None
+        for ri, rotation in enumerate(search.rotations_deg):
+            score = search.score_map(si, ri)
+            if progress is not None:
+                progress.update(1)
+            i = int(np.argmax(score))
+            if score.flat[i] > best:
+                y, x = np.unravel_index(i, score.shape)
+                best, where = float(score.flat[i]), (x / work_per_sat, y / work_per_sat, float(rotation))
+        profile.append({"scale_factor": factor, "score": best, "centre_px": [where[0], where[1]],
+                        "rotation_deg": where[2]})
+    return profile
+
+
+def judge_profile(profile: list[dict], band, sat_gsd_m: float) -> dict:
+    """The profile's best against the best within the searched band of scales: outside the
+    band and ahead of it by ``ratio`` means the tile prefers another scale."""
+    lo, hi = min(band) - 1e-6, max(band) + 1e-6
+    inside = [p for p in profile if lo <= p["scale_factor"] <= hi]
+    outside = [p for p in profile if not lo <= p["scale_factor"] <= hi]
+    if not inside or not outside:
+        return {"checked": False, "profile": profile}
+    best_in, best_out = max(inside, key=lambda p: p["score"]), max(outside, key=lambda p: p["score"])
+    ratio = best_out["score"] / best_in["score"] if best_in["score"] > 0 else float("inf")
+    apart = float(np.hypot(*np.subtract(best_out["centre_px"], best_in["centre_px"]))) * sat_gsd_m
+    return {"checked": True, "band_best": best_in, "outside_best": best_out, "outside_to_band": ratio,
+            "apart_m": apart, "profile": profile}
