@@ -3,7 +3,7 @@ inside the searched range make it placed; anything else leaves it ambiguous."""
 
 from wrivinder.geolocate.fine import FineResult
 from wrivinder.geolocate.settings import VerdictSettings
-from wrivinder.geolocate.verify import Candidate, candidates_from_dtm, judge
+from wrivinder.geolocate.verify import Candidate, candidates_from_dtm, candidates_from_scale_checks, judge
 from wrivinder.placement import Placement
 
 GSD = 0.5
@@ -61,7 +61,7 @@ def test_candidates_come_from_every_render_of_dtm_json():
 
 
 def scale_check(outside, band, factor=1.5):
-    spot = {"centre_px": [0.0, 0.0], "rotation_deg": 0.0}
+    spot = {"centre_px": [40.0, 60.0], "rotation_deg": 20.0, "scale": 0.5 * factor, "zenith_size": [100, 100]}
     return {"checked": True, "outside_best": {**spot, "scale_factor": factor, "score": outside},
             "band_best": {**spot, "scale_factor": 1.0, "score": band}, "outside_to_band": outside / band,
             "apart_m": 140.0}
@@ -79,3 +79,18 @@ def test_a_wide_scale_check_that_prefers_another_scale_makes_a_clear_placement_a
     _, kept = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.52, 0.77), "splat": scale_check(0.55, 0.52),
                                             "none": {"checked": False}})
     assert kept["verdict"] == "placed" and kept["evidence"]["scale_disputed_by"] == []
+
+
+def test_a_disputed_scale_offers_its_own_placement_as_the_best_guess_and_stays_ambiguous():
+    checks = {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.69, 0.55)}
+    extra = candidates_from_scale_checks(checks)
+    assert [(c.source, c.found_by, c.scale_factor) for c in extra] == [("ortho", "scale_check", 1.5),
+                                                                        ("splat", "scale_check", 1.5)]
+    assert extra[0].search.centre_px == (40.0, 60.0) and extra[0].search.scale == 0.75
+    for c, objective in zip(extra, (0.83, 0.80)):
+        c.fine = cand(c.source, 0, 40, 60, objective).fine
+    cands = ranked(cand("ortho", 0, 100, 100, 0.60), cand("splat", 0, 101, 100, 0.5), *extra)
+    chosen, out = judge(cands, GSD, SCALES, VerdictSettings(), checks)
+    assert chosen.found_by == "scale_check" and out["chosen"]["found_by"] == "scale_check"
+    assert out["verdict"] == "ambiguous" and not out["evidence"]["scale_at_range_edge"]
+    assert any("rerun with the camera height corrected" in d for d in out["doubts"])

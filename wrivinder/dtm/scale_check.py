@@ -28,8 +28,8 @@ def _fits(rgba, base_scale: float, tile_shape) -> bool:
 
 def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float, factors, rotations_deg,
                   work_gsd_m: float, backend: str, progress=None) -> list[dict]:
-    """The best placement at each scale factor (over rotations and centres) of a coarse NCC
-    search; factors whose render would be larger than the tile are left out."""
+    """The best placement (satellite pixels) at each scale factor, over rotations and centres,
+    of a coarse NCC search; factors whose render would be larger than the tile are left out."""
     work_per_sat = sat_gsd_m / work_gsd_m
     tile = resample_tile(sat_rgb, work_per_sat)
     valid = np.ones(sat_rgb.shape[:2], bool) if sat_valid is None else sat_valid
@@ -52,7 +52,8 @@ def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float
                 y, x = np.unravel_index(i, score.shape)
                 best, where = float(score.flat[i]), (x / work_per_sat, y / work_per_sat, float(rotation))
         profile.append({"scale_factor": factor, "score": best, "centre_px": [where[0], where[1]],
-                        "rotation_deg": where[2]})
+                        "rotation_deg": where[2], "scale": sat_per_zen * factor,
+                        "zenith_size": [int(rgba.shape[1]), int(rgba.shape[0])]})
     return profile
 
 

@@ -29,7 +29,7 @@ from .correspond import (Correspondences, ground_correspondences, metres_per_mod
 from .georaster import write_zenith_geotiff
 from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
-from .verify import candidates_from_dtm, judge, refine_candidates
+from .verify import candidates_from_dtm, candidates_from_scale_checks, disputed_scales, judge, refine_candidates
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +60,10 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     frame = ZenithFrame.from_dict(zenith_report["zenith"])
     up_model = np.asarray(frame.rotation[2], float)
     dtm = read_dtm(dtm_json, (frame.width, frame.height))
-    candidates = candidates_from_dtm(dtm, settings.verdict.candidates_per_source)
+    scale_checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
+    disputed = disputed_scales(scale_checks, settings.verdict.scale_dispute_ratio)
+    candidates = candidates_from_dtm(dtm, settings.verdict.candidates_per_source) \
+        + candidates_from_scale_checks(disputed)
     images = {name: read_rgba_png(renders[name], (frame.width, frame.height))
               for name in {c.source for c in candidates}}
     sat = load_satellite(satellite)
@@ -74,7 +77,6 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
         if settings.fine.backend == "learned" and settings.fine.learned_weights else None
     ranked = refine_candidates(candidates, images, sat.rgba(), settings.fine, gsd, footprint_scale, matcher)
     scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
-    scale_checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
     chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict, scale_checks)
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
 

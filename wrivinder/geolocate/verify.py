@@ -29,6 +29,7 @@ class Candidate:
     search_score: float
     scale_factor: float  # x the footprint's scale
     fine: FineResult | None = None
+    found_by: str = "search"  # or "scale_check": the best of the wide-scale check, outside the searched band
 
     @property
     def placement(self) -> Placement:
@@ -45,7 +46,7 @@ class Candidate:
     def as_dict(self) -> dict:
         return {"source": self.source, "rank": self.rank, "search_score": self.search_score,
                 "scale_factor": self.scale_factor, "objective": self.objective,
-                "refined": bool(self.fine is not None and self.fine.accepted),
+                "found_by": self.found_by, "refined": bool(self.fine is not None and self.fine.accepted),
                 "placement": self.placement.as_dict()}
 
 
@@ -61,25 +62,35 @@ def candidates_from_dtm(dtm: dict, per_source: int) -> list[Candidate]:
     return out
 
 
+def disputed_scales(scale_checks: dict, ratio: float) -> dict:
+    """The renders whose wide-scale check prefers a scale outside the searched band by
+    ``ratio`` or more: source -> that check."""
+    return {n: c for n, c in (scale_checks or {}).items()
+            if c and c.get("checked") and c["outside_to_band"] >= ratio}
+
+
+def candidates_from_scale_checks(disputed: dict) -> list[Candidate]:
+    """The wide-scale check's best of every render that disputes the footprint's scale: the
+    best guess where the camera height behind that scale is wrong."""
+    return [Candidate(name, 0, Placement.from_dict(c["outside_best"]), float(c["outside_best"]["score"]),
+                      float(c["outside_best"]["scale_factor"]), found_by="scale_check")
+            for name, c in disputed.items()]
+
+
 def refine_candidates(candidates, renders: dict, sat_rgb, settings: FineSettings, metres_per_sat_px: float,
                       footprint_scale, matcher=None) -> list[Candidate]:
-    """Each candidate refined on its own render (in place); returned best objective first."""
+    """Each candidate refined on its own render (in place); returned best objective first. A
+    scale check's candidate has its scale prior centred on its own scale, not the footprint's."""
     for c in candidates:
-        c.fine = refine_placement(renders[c.source], sat_rgb, c.search, settings, metres_per_sat_px,
-                                  footprint_scale, matcher)
+        prior = footprint_scale * c.scale_factor if footprint_scale and c.found_by == "scale_check" \
+            else footprint_scale
+        c.fine = refine_placement(renders[c.source], sat_rgb, c.search, settings, metres_per_sat_px, prior, matcher)
     return sorted(candidates, key=lambda c: c.objective, reverse=True)
 
 
 def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSettings) -> bool:
     error = placement_error(a.placement, b.placement, gsd)
     return error["centre_error_m"] <= settings.agree_m and error["rotation_error_deg"] <= settings.agree_deg
-
-
-def disputed_scales(scale_checks: dict, ratio: float) -> dict:
-    """The renders whose wide-scale check prefers a scale outside the searched band by
-    ``ratio`` or more: source -> that check."""
-    return {n: c for n, c in (scale_checks or {}).items()
-            if c and c.get("checked") and c["outside_to_band"] >= ratio}
 
 
 def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings,
@@ -96,7 +107,8 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     rivals = [c for c in ranked if c.source == chosen.source and not _same_place(c, chosen, gsd, settings)]
     margin = chosen.objective - rivals[0].objective if rivals else float("inf")
     lo, hi = min(scale_range), max(scale_range)
-    at_edge = len(scale_range) > 1 and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
+    at_edge = chosen.found_by == "search" and len(scale_range) > 1 \
+        and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
     disputed = disputed_scales(scale_checks, settings.scale_dispute_ratio)
     evidence = {"sources_agree": bool(agreed) if len(best_of) > 1 else None,
                 "margin": float(margin), "margin_full": settings.margin_full,
@@ -112,11 +124,12 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
         reasons.append(f"the best match wants a scale at the edge of the searched range (x{chosen.scale_factor:.2f})")
     for name, check in disputed.items():
         out, band = check["outside_best"], check["band_best"]
-        away = np.hypot(*np.subtract(out["centre_px"], chosen.placement.centre_px)) * gsd
         reasons.append(f"the {name} render matches the tile better at x{out['scale_factor']:.2f} the footprint's "
-                       f"scale ({out['score']:.2f} against {band['score']:.2f} at x{lo:.2f}-x{hi:.2f}), "
-                       f"{away:.0f} m from the placement kept: is the camera height right "
-                       f"(metric.camera_height_m, scene.yaml)?")
+                       f"scale ({out['score']:.2f} against {band['score']:.2f} at x{lo:.2f}-x{hi:.2f}): the camera "
+                       f"height given (metric.camera_height_m, scene.yaml) looks x{out['scale_factor']:.2f} off")
+    if chosen.found_by == "scale_check":
+        reasons.append(f"the cameras written come from the scale check's placement at x{chosen.scale_factor:.2f}, "
+                       f"a best guess: rerun with the camera height corrected")
     if margin < settings.margin_full:
         reasons.append(f"the next distinct candidate scores within {margin:.3f} of the best after refinement")
     verdict = "placed" if confidence >= settings.min_confidence else "ambiguous"
