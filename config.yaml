@@ -142,7 +142,7 @@ geolocate:
     agree_deg: 10.0
     margin_full: 0.05          # objective lead over the next distinct candidate that counts as clear
     edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge ...
-    scale_dispute_ratio: 1.1   # ... or when the dtm's wide-scale check scores 10 % better outside the range
+    scale_dispute_ratio: 1.1   # ... or when the dtm's wide-scale check's best z-score is 10 % higher outside the range
     min_confidence: 0.6        # below this: ambiguous (two renders that disagree give at most 0.5)
   merge:                       # a scene's SfM models geolocated on their own check each other
     agree_m: 30.0              # models agree when the photos linking them are placed this close (median)

@@ -28,7 +28,7 @@ def test_the_profile_finds_the_true_scale_and_disputes_only_a_wrong_footprint(fa
     sat, rgba, truth = tile_with_render_at(factor)
     profile = scale_profile(sat, None, rgba, 1.0, SAT_GSD, FACTORS, ROTATIONS, 1.0, "ncc_auto")
     assert 12.0 not in [p["scale_factor"] for p in profile]  # a render larger than the tile is not searched
-    best = max(profile, key=lambda p: p["score"])
+    best = max(profile, key=lambda p: p["z"])
     assert best["scale_factor"] == pytest.approx(factor)
     assert np.hypot(*np.subtract(best["centre_px"], truth.centre_px)) * SAT_GSD < 2.0
     check = judge_profile(profile, BAND, SAT_GSD)
@@ -41,5 +41,5 @@ def test_wide_scales_are_even_in_log_scale_and_a_profile_within_the_band_checks_
     f = wide_scales(0.5, 2.0, 5)
     assert f[0] == pytest.approx(0.5) and f[-1] == pytest.approx(2.0) and f[2] == pytest.approx(1.0)
     assert np.allclose(np.diff(np.log(f)), np.log(2) / 2)
-    inside = [{"scale_factor": 1.0, "score": 0.5, "centre_px": [0, 0], "rotation_deg": 0.0}]
+    inside = [{"scale_factor": 1.0, "score": 0.5, "z": 5.0, "centre_px": [0, 0], "rotation_deg": 0.0}]
     assert judge_profile(inside, BAND, SAT_GSD)["checked"] is False

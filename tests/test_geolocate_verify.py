@@ -62,9 +62,9 @@ def test_candidates_come_from_every_render_of_dtm_json():
 
 def scale_check(outside, band, factor=1.5):
     spot = {"centre_px": [40.0, 60.0], "rotation_deg": 20.0, "scale": 0.5 * factor, "zenith_size": [100, 100]}
-    return {"checked": True, "outside_best": {**spot, "scale_factor": factor, "score": outside},
-            "band_best": {**spot, "scale_factor": 1.0, "score": band}, "outside_to_band": outside / band,
-            "apart_m": 140.0}
+    return {"checked": True, "outside_best": {**spot, "scale_factor": factor, "score": outside, "z": 10 * outside},
+            "band_best": {**spot, "scale_factor": 1.0, "score": band, "z": 10 * band},
+            "outside_to_band": outside / band, "apart_m": 140.0}
 
 
 def test_a_wide_scale_check_that_prefers_another_scale_makes_a_clear_placement_ambiguous():

@@ -112,9 +112,10 @@ def check_scale(name, rgba, sat, gsd, sat_per_zen, rotations_deg, settings: DtmS
     check = {**judge_profile(profile, settings.scales, gsd), "work_gsd_m": settings.scale_check_gsd_m,
              "seconds": time.perf_counter() - t0}
     if check["checked"]:
-        log.info("dtm scale check on the %s render: best x%.2f (%.3f), best within the searched scales x%.2f "
-                 "(%.3f), %.0f m apart", name, check["outside_best"]["scale_factor"], check["outside_best"]["score"],
-                 check["band_best"]["scale_factor"], check["band_best"]["score"], check["apart_m"])
+        out, band = check["outside_best"], check["band_best"]
+        log.info("dtm scale check on the %s render: best outside the searched scales x%.2f (score %.3f, z %.1f), "
+                 "within them x%.2f (score %.3f, z %.1f), %.0f m apart", name, out["scale_factor"], out["score"],
+                 out["z"], band["scale_factor"], band["score"], band["z"], check["apart_m"])
     return check
 
 

@@ -46,7 +46,7 @@ class VerdictSettings:
     agree_deg: float = 10.0
     margin_full: float = 0.05  # objective lead over the next distinct candidate that counts as clear
     edge_factor: float = 0.5  # confidence x this when the best wants a scale at the searched range's edge
-    scale_dispute_ratio: float = 1.1  # ... or when the dtm's wide-scale check scores this much better outside it
+    scale_dispute_ratio: float = 1.1  # ... or when the dtm's wide-scale check's best z is this much higher outside it
     min_confidence: float = 0.6  # below this the verdict is ambiguous (renders that disagree stay below)
 
 

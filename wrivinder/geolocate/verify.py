@@ -125,7 +125,7 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     for name, check in disputed.items():
         out, band = check["outside_best"], check["band_best"]
         reasons.append(f"the {name} render matches the tile better at x{out['scale_factor']:.2f} the footprint's "
-                       f"scale ({out['score']:.2f} against {band['score']:.2f} at x{lo:.2f}-x{hi:.2f}): the camera "
+                       f"scale (z {out['z']:.1f} against {band['z']:.1f} at x{lo:.2f}-x{hi:.2f}): the camera "
                        f"height given (metric.camera_height_m, scene.yaml) looks x{out['scale_factor']:.2f} off")
     if chosen.found_by == "scale_check":
         reasons.append(f"the cameras written come from the scale check's placement at x{chosen.scale_factor:.2f}, "
