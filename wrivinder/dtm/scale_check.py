@@ -18,6 +18,7 @@ from .images import fill_off_ground, resample_tile
 from .ncc import NccSearch, channel_weights
 
 SAMPLE_EVERY = 7  # every 7th placement of a map enters the z-score's median and spread
+MIN_TEMPLATE_PX = 100  # a coarser render than this (working pixels of ground) is not searched
 
 
 def wide_scales(lo: float, hi: float, steps: int) -> np.ndarray:
@@ -25,24 +26,27 @@ def wide_scales(lo: float, hi: float, steps: int) -> np.ndarray:
     return np.exp(np.linspace(np.log(lo), np.log(hi), steps))
 
 
-def _fits(rgba, base_scale: float, tile_shape) -> bool:
-    """Whether the render's ground, at this working scale, is no larger than the tile."""
+def _searchable(rgba, base_scale: float, tile_shape) -> bool:
+    """Whether the render's ground, at this working scale, is no larger than the tile and
+    covers at least ``MIN_TEMPLATE_PX`` working pixels."""
     ys, xs = np.nonzero(rgba[..., 3] > 127)
     return ((xs.max() - xs.min() + 1) * base_scale <= tile_shape[1]
-            and (ys.max() - ys.min() + 1) * base_scale <= tile_shape[0])
+            and (ys.max() - ys.min() + 1) * base_scale <= tile_shape[0]
+            and xs.size * base_scale ** 2 >= MIN_TEMPLATE_PX)
 
 
 def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float, factors, rotations_deg,
                   work_gsd_m: float, backend: str, progress=None) -> list[dict]:
     """The best placement (satellite pixels) at each scale factor, over rotations and centres,
-    of a coarse NCC search; factors whose render would be larger than the tile are left out."""
+    of a coarse NCC search; factors whose render would be larger than the tile, or too small
+    to match at this resolution, are left out."""
     work_per_sat = sat_gsd_m / work_gsd_m
     tile = resample_tile(sat_rgb, work_per_sat)
     valid = np.ones(sat_rgb.shape[:2], bool) if sat_valid is None else sat_valid
     tile_valid = resample_tile(valid.astype(np.uint8) * 255, work_per_sat) > 0.5
     tile = fill_off_ground(tile, tile_valid)
     base = sat_per_zen * work_per_sat
-    usable = [float(f) for f in factors if _fits(rgba, base * f, tile.shape[:2])]
+    usable = [float(f) for f in factors if _searchable(rgba, base * f, tile.shape[:2])]
     if not usable:
         return []
     search = NccSearch(tile, rgba, base, rotations_deg, usable, channel_weights(backend, rgba), tile_valid)
