@@ -96,7 +96,8 @@ dtm:
   scales: [0.8, 0.9, 1.0, 1.1, 1.2]  # x the metric stage's footprint (its scale is approximate: ~14 % off on synth_area_02)
   scale_check_range: [0.5, 2.0]  # a coarse search over this wide range checks the footprint's scale (a wrong camera height)
   scale_check_steps: 15        # factors in it, evenly in log scale (0: no check)
-  scale_check_gsd_m: 0.6       # the check's matching resolution
+  scale_check_gsd_m: 0.6       # the check's matching resolution ...
+  scale_check_max_px: 200      # ... coarser where the render's ground would span more pixels (R1: 217 m at 1.1 m)
   heatmap_stride_px: 4         # satellite pixels per cell of dtm_heatmap.npy (coarser where it would pass max_heatmap_mb)
   max_heatmap_mb: 64
   max_score_mb: 1024           # larger NCC score volumes are reduced as computed: a 1 km tile at 0.3 m fits in 4 GB

@@ -127,6 +127,7 @@ properties:
       scale_check_range: {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}}
       scale_check_steps: {type: integer, minimum: 0}
       scale_check_gsd_m: {type: number, exclusiveMinimum: 0}
+      scale_check_max_px: {type: integer, minimum: 16}
       heatmap_stride_px: {type: integer, minimum: 1}
       max_heatmap_mb: {type: integer, minimum: 1}
       max_score_mb: {type: integer, minimum: 1}

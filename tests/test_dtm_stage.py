@@ -8,7 +8,7 @@ from dtm_helpers import paste, render_like, textured_tile
 from rasterio.transform import from_origin
 
 from wrivinder.dtm.settings import DtmSettings
-from wrivinder.dtm.stage import run_dtm
+from wrivinder.dtm.stage import check_gsd, run_dtm
 from wrivinder.errors import InputError, StageError
 from wrivinder.placement import Placement, placement_error
 
@@ -117,3 +117,11 @@ def test_a_search_too_large_for_memory_is_reduced_with_the_same_answer(tmp_path)
     assert reduced["sources"]["splat"].get("reduced_search") and not whole["sources"]["splat"].get("reduced_search")
     for key in ("centre_px", "rotation_deg", "scale"):
         assert np.allclose(reduced["best"][key], whole["best"][key], atol=1e-4)
+
+
+def test_the_scale_check_coarsens_its_pixel_only_for_a_render_wider_than_its_budget():
+    rgba = np.zeros((100, 300, 4), np.uint8)
+    rgba[10:60, 20:220, 3] = 255  # 200 x 50 zenith px of ground
+    settings = DtmSettings(scale_check_gsd_m=0.6, scale_check_max_px=200)
+    assert check_gsd(rgba, 0.25, settings) == 0.6  # 50 m: 83 px at 0.6 m
+    assert check_gsd(rgba, 1.5, settings) == pytest.approx(1.5)  # 300 m: 200 px at 1.5 m

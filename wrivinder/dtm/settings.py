@@ -35,7 +35,8 @@ class DtmSettings:
     scales: tuple = (0.9, 1.0, 1.1)  # x the metric stage's footprint scale
     scale_check_range: tuple = (0.5, 2.0)  # a coarse search over these factors checks the footprint's scale
     scale_check_steps: int = 15  # factors in that range, evenly in log scale (0: no check)
-    scale_check_gsd_m: float = 0.6  # its matching resolution
+    scale_check_gsd_m: float = 0.6  # its matching resolution ...
+    scale_check_max_px: int = 200  # ... coarser where the render's ground would span more pixels than this
     heatmap_stride_px: int = 4  # satellite-pixel grid of dtm_heatmap.npy (coarser past max_heatmap_mb)
     max_heatmap_mb: int = 64  # dtm_heatmap.npy's size bound
     max_score_mb: int = 1024  # NCC score maps larger than this are reduced as they are computed

@@ -101,15 +101,24 @@ def _source_result(name, rgba, sat, gsd, sat_per_zen, settings: DtmSettings) -> 
     return {"peaks": peaks, "heat": heat, "report": report}
 
 
+def check_gsd(rgba, metres_per_zenith_px: float, settings: DtmSettings) -> float:
+    """The check's pixel: ``scale_check_gsd_m``, coarser where the render's ground would span
+    more than ``scale_check_max_px`` of them (the check needs its layout, not its detail)."""
+    ys, xs = np.nonzero(rgba[..., 3] > 127)
+    extent_m = max(xs.max() - xs.min() + 1, ys.max() - ys.min() + 1) * metres_per_zenith_px
+    return max(settings.scale_check_gsd_m, extent_m / settings.scale_check_max_px)
+
+
 def check_scale(name, rgba, sat, gsd, sat_per_zen, rotations_deg, settings: DtmSettings) -> dict:
     """The coarse wide-scale search of one render (:mod:`.scale_check`), logged."""
     t0 = time.perf_counter()
     factors = wide_scales(*settings.scale_check_range, settings.scale_check_steps)
     backend = settings.backend if settings.backend in MODES else "ncc_auto"  # coarse: NCC for every matcher
+    work_gsd = check_gsd(rgba, sat_per_zen * gsd, settings)
     with Progress(f"scale check ({name})", len(factors) * len(rotations_deg), "templates") as progress:
-        profile = scale_profile(sat.rgb, sat.valid, rgba, sat_per_zen, gsd, factors, rotations_deg,
-                                settings.scale_check_gsd_m, backend, progress)
-    check = {**judge_profile(profile, settings.scales, gsd), "work_gsd_m": settings.scale_check_gsd_m,
+        profile = scale_profile(sat.rgb, sat.valid, rgba, sat_per_zen, gsd, factors, rotations_deg, work_gsd,
+                                backend, progress)
+    check = {**judge_profile(profile, settings.scales, gsd), "work_gsd_m": work_gsd,
              "seconds": time.perf_counter() - t0}
     if check["checked"]:
         out, band = check["outside_best"], check["band_best"]
