@@ -79,6 +79,9 @@ def test_a_wide_scale_check_that_prefers_another_scale_makes_a_clear_placement_a
     _, kept = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.52, 0.77), "splat": scale_check(0.55, 0.52),
                                             "none": {"checked": False}})
     assert kept["verdict"] == "placed" and kept["evidence"]["scale_disputed_by"] == []
+    # one render disputing while the other confirms the band is not enough
+    _, confirmed = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.45, 0.60)})
+    assert confirmed["verdict"] == "placed" and confirmed["evidence"]["scale_disputed_by"] == []
 
 
 def test_a_disputed_scale_offers_its_own_placement_as_the_best_guess_and_stays_ambiguous():

@@ -63,10 +63,14 @@ def candidates_from_dtm(dtm: dict, per_source: int) -> list[Candidate]:
 
 
 def disputed_scales(scale_checks: dict, ratio: float) -> dict:
-    """The renders whose wide-scale check prefers a scale outside the searched band by
-    ``ratio`` or more: source -> that check."""
-    return {n: c for n, c in (scale_checks or {}).items()
-            if c and c.get("checked") and c["outside_to_band"] >= ratio}
+    """Source -> its wide-scale check, where every render checked prefers a scale outside
+    the searched band by ``ratio`` or more; else empty. A render that matches nothing has a
+    flat profile whose ratio is about 1 either way (V1's mosaic: 0.97), so one render alone
+    does not dispute what another confirms."""
+    checked = {n: c for n, c in (scale_checks or {}).items() if c and c.get("checked")}
+    if checked and all(c["outside_to_band"] >= ratio for c in checked.values()):
+        return checked
+    return {}
 
 
 def candidates_from_scale_checks(disputed: dict) -> list[Candidate]:
