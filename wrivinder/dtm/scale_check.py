@@ -18,7 +18,7 @@ from .images import fill_off_ground, resample_tile
 from .ncc import NccSearch, channel_weights
 
 SAMPLE_EVERY = 7  # every 7th placement of a map enters the z-score's median and spread
-MIN_TEMPLATE_PX = 100  # a coarser render than this (working pixels of ground) is not searched
+MIN_TEMPLATE_PX = 100  # a scale whose render covers fewer working pixels of ground is not searched
 
 
 def wide_scales(lo: float, hi: float, steps: int) -> np.ndarray:
