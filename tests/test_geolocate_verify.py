@@ -3,7 +3,8 @@ inside the searched range make it placed; anything else leaves it ambiguous."""
 
 from wrivinder.geolocate.fine import FineResult
 from wrivinder.geolocate.settings import VerdictSettings
-from wrivinder.geolocate.verify import Candidate, candidates_from_dtm, candidates_from_scale_checks, judge
+from wrivinder.geolocate.verify import (Candidate, candidates_from_dtm, candidates_from_scale_checks,
+                                        disputed_scales, judge)
 from wrivinder.placement import Placement
 
 GSD = 0.5
@@ -67,20 +68,24 @@ def scale_check(outside, band, factor=1.5):
             "outside_to_band": outside / band, "apart_m": 140.0}
 
 
+def judged_with(cands, checks, settings=VerdictSettings()):
+    """The verdict, with the scale checks read as the geolocate stage reads them."""
+    return judge(cands, GSD, SCALES, settings, disputed_scales(checks, settings.scale_dispute_ratio))
+
+
 def test_a_wide_scale_check_that_prefers_another_scale_makes_a_clear_placement_ambiguous():
     # a wrong camera height: both renders agree, clearly, on a place within the band, but the
     # tile matches far better at x1.5 (V2 given 1.1 m for 1.65 m)
     cands = ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40), cand("splat", 0, 101, 100, 0.5))
-    s = VerdictSettings()
-    _, disputed = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.69, 0.55)})
+    _, disputed = judged_with(cands, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.69, 0.55)})
     assert disputed["verdict"] == "ambiguous" and disputed["evidence"]["scale_disputed_by"] == ["ortho", "splat"]
     assert any("camera height" in d and "x1.50" in d for d in disputed["doubts"])
     # a check that finds nothing better outside, or only a little better, leaves it placed
-    _, kept = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.52, 0.77), "splat": scale_check(0.55, 0.52),
-                                            "none": {"checked": False}})
+    _, kept = judged_with(cands, {"ortho": scale_check(0.52, 0.77), "splat": scale_check(0.55, 0.52),
+                                  "none": {"checked": False}})
     assert kept["verdict"] == "placed" and kept["evidence"]["scale_disputed_by"] == []
     # one render disputing while the other confirms the band is not enough
-    _, confirmed = judge(cands, GSD, SCALES, s, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.45, 0.60)})
+    _, confirmed = judged_with(cands, {"ortho": scale_check(0.76, 0.52), "splat": scale_check(0.45, 0.60)})
     assert confirmed["verdict"] == "placed" and confirmed["evidence"]["scale_disputed_by"] == []
 
 
@@ -93,7 +98,7 @@ def test_a_disputed_scale_offers_its_own_placement_as_the_best_guess_and_stays_a
     for c, objective in zip(extra, (0.83, 0.80)):
         c.fine = cand(c.source, 0, 40, 60, objective).fine
     cands = ranked(cand("ortho", 0, 100, 100, 0.60), cand("splat", 0, 101, 100, 0.5), *extra)
-    chosen, out = judge(cands, GSD, SCALES, VerdictSettings(), checks)
+    chosen, out = judged_with(cands, checks)
     assert chosen.found_by == "scale_check" and out["chosen"]["found_by"] == "scale_check"
     assert out["verdict"] == "ambiguous" and not out["evidence"]["scale_at_range_edge"]
     assert any("rerun with the camera height corrected" in d for d in out["doubts"])

@@ -30,6 +30,15 @@ def resample_tile(rgb: np.ndarray, factor: float) -> np.ndarray:
     return cv2.resize(img, size, interpolation=cv2.INTER_AREA if factor < 1 else cv2.INTER_LINEAR)
 
 
+def ground_extent(rgba: np.ndarray) -> tuple[int, int, int]:
+    """The render's covered ground: its bounding box's width and height in render pixels, and
+    how many pixels it covers (0, 0, 0 for none)."""
+    ys, xs = np.nonzero(rgba[..., 3] > 127)
+    if xs.size == 0:
+        return 0, 0, 0
+    return int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1), int(xs.size)
+
+
 def fill_off_ground(tile: np.ndarray, valid: np.ndarray | None) -> np.ndarray:
     """The tile with its holes (alpha 0, nodata) in its mean ground colour: flat, so they hold
     no structure to match."""

@@ -14,7 +14,7 @@ best rises by chance (V1, a weak scene: x0.55 beat the band by 12 % raw, but not
 
 import numpy as np
 
-from .images import fill_off_ground, resample_tile
+from .images import fill_off_ground, ground_extent, resample_tile
 from .ncc import NccSearch, channel_weights
 
 SAMPLE_EVERY = 7  # every 7th placement of a map enters the z-score's median and spread
@@ -26,13 +26,12 @@ def wide_scales(lo: float, hi: float, steps: int) -> np.ndarray:
     return np.exp(np.linspace(np.log(lo), np.log(hi), steps))
 
 
-def _searchable(rgba, base_scale: float, tile_shape) -> bool:
-    """Whether the render's ground, at this working scale, is no larger than the tile and
-    covers at least ``MIN_TEMPLATE_PX`` working pixels."""
-    ys, xs = np.nonzero(rgba[..., 3] > 127)
-    return ((xs.max() - xs.min() + 1) * base_scale <= tile_shape[1]
-            and (ys.max() - ys.min() + 1) * base_scale <= tile_shape[0]
-            and xs.size * base_scale ** 2 >= MIN_TEMPLATE_PX)
+def _searchable(extent, base_scale: float, tile_shape) -> bool:
+    """Whether the render's ground (its :func:`~.images.ground_extent`), at this working
+    scale, is no larger than the tile and covers at least ``MIN_TEMPLATE_PX`` working pixels."""
+    width, height, pixels = extent
+    return (width * base_scale <= tile_shape[1] and height * base_scale <= tile_shape[0]
+            and pixels * base_scale ** 2 >= MIN_TEMPLATE_PX)
 
 
 def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float, factors, rotations_deg,
@@ -46,7 +45,8 @@ def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float
     tile_valid = resample_tile(valid.astype(np.uint8) * 255, work_per_sat) > 0.5
     tile = fill_off_ground(tile, tile_valid)
     base = sat_per_zen * work_per_sat
-    usable = [float(f) for f in factors if _searchable(rgba, base * f, tile.shape[:2])]
+    extent = ground_extent(rgba)
+    usable = [float(f) for f in factors if _searchable(extent, base * f, tile.shape[:2])]
     if not usable:
         return []
     search = NccSearch(tile, rgba, base, rotations_deg, usable, channel_weights(backend, rgba), tile_valid)

@@ -15,7 +15,7 @@ from ..placement import Placement, placement_error
 from ..progress import Progress
 from ..satellite import load_satellite
 from ..zenith.png import read_rgba_png
-from .images import fill_off_ground, resample_tile
+from .images import fill_off_ground, ground_extent, resample_tile
 from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks
@@ -104,8 +104,8 @@ def _source_result(name, rgba, sat, gsd, sat_per_zen, settings: DtmSettings) -> 
 def check_gsd(rgba, metres_per_zenith_px: float, settings: DtmSettings) -> float:
     """The check's pixel: ``scale_check_gsd_m``, coarser where the render's ground would span
     more than ``scale_check_max_px`` of them (the check needs its layout, not its detail)."""
-    ys, xs = np.nonzero(rgba[..., 3] > 127)
-    extent_m = max(xs.max() - xs.min() + 1, ys.max() - ys.min() + 1) * metres_per_zenith_px
+    width, height, _ = ground_extent(rgba)
+    extent_m = max(width, height) * metres_per_zenith_px
     return max(settings.scale_check_gsd_m, extent_m / settings.scale_check_max_px)
 
 
@@ -138,10 +138,10 @@ def source_agreement(a: dict, b: dict, gsd: float) -> dict:
 def unusable_reason(rgba, sat_per_zen: float, tile_shape) -> str | None:
     """Why a render cannot be searched on this tile, or None: too little coverage, or what
     it covers is larger than the tile (the tile does not cover the scene)."""
-    ys, xs = np.nonzero(rgba[..., 3] > 127)
-    if xs.size < 64:
+    width, height, pixels = ground_extent(rgba)
+    if pixels < 64:
         return "the render covers almost no ground"
-    w, h = (xs.max() - xs.min() + 1) * sat_per_zen, (ys.max() - ys.min() + 1) * sat_per_zen
+    w, h = width * sat_per_zen, height * sat_per_zen
     if w > tile_shape[1] or h > tile_shape[0]:
         return (f"the ground it covers spans {w:.0f} x {h:.0f} satellite px, more than the tile's "
                 f"{tile_shape[1]} x {tile_shape[0]}: the tile does not cover the scene")

@@ -77,7 +77,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
         if settings.fine.backend == "learned" and settings.fine.learned_weights else None
     ranked = refine_candidates(candidates, images, sat.rgba(), settings.fine, gsd, footprint_scale, matcher)
     scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
-    chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict, scale_checks)
+    chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict, disputed)
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
 
     alpha = rgba[..., 3].astype(np.float32) / 255

@@ -98,9 +98,10 @@ def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSetting
 
 
 def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings,
-          scale_checks: dict | None = None) -> tuple[Candidate, dict]:
+          disputed: dict | None = None) -> tuple[Candidate, dict]:
     """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
-    evidence and a confidence in [0, 1]. ``scale_checks``: source -> its dtm.json scale check."""
+    evidence and a confidence in [0, 1]. ``disputed``: :func:`disputed_scales` of the dtm's
+    scale checks (empty or None: the footprint's scale stands)."""
     best_of = {}
     for c in ranked:
         best_of.setdefault(c.source, c)
@@ -113,7 +114,7 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     lo, hi = min(scale_range), max(scale_range)
     at_edge = chosen.found_by == "search" and len(scale_range) > 1 \
         and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
-    disputed = disputed_scales(scale_checks, settings.scale_dispute_ratio)
+    disputed = disputed or {}
     evidence = {"sources_agree": bool(agreed) if len(best_of) > 1 else None,
                 "margin": float(margin), "margin_full": settings.margin_full,
                 "scale_at_range_edge": bool(at_edge), "scale_disputed_by": sorted(disputed)}
