@@ -4,7 +4,7 @@ inside the searched range make it placed; anything else leaves it ambiguous."""
 from wrivinder.geolocate.fine import FineResult
 from wrivinder.geolocate.settings import VerdictSettings
 from wrivinder.geolocate.verify import (Candidate, candidates_from_dtm, candidates_from_scale_checks,
-                                        disputed_scales, judge)
+                                        cross_candidates, disputed_scales, judge)
 from wrivinder.placement import Placement
 
 GSD = 0.5
@@ -49,6 +49,29 @@ def test_disagreement_edge_scale_and_thin_margin_are_each_doubted():
     assert alone["evidence"]["sources_agree"] is None and alone["verdict"] == "ambiguous"
     _, clear = judge(ranked(cand("splat", 0, 100, 100, 0.50), cand("splat", 1, 300, 100, 0.40)), GSD, SCALES, s)
     assert clear["verdict"] == "placed"
+
+
+def test_renders_that_disagree_are_cross_checked_at_each_others_best():
+    s = VerdictSettings()
+    first = ranked(cand("ortho", 0, 400, 400, 0.21), cand("ortho", 1, 300, 100, 0.18), cand("splat", 0, 100, 100, 0.61))
+    seeds = cross_candidates(first, GSD, s)
+    assert sorted((c.source, c.seeded_by, c.placement.centre_px) for c in seeds) == [
+        ("ortho", "splat", (100, 100)), ("splat", "ortho", (400, 400))]
+    assert cross_candidates(ranked(cand("ortho", 0, 100, 100, 0.3), cand("splat", 0, 101, 100, 0.6)), GSD, s) == []
+
+    def refined(seed, objective):
+        c = cand(seed.source, -1, *seed.placement.centre_px, objective)
+        c.seeded_by = seed.seeded_by
+        return c
+    # the mosaic, refined at the splat render's best, prefers it to its own peaks: agreed
+    prefers = [refined(c, 0.26 if c.source == "ortho" else 0.30) for c in seeds]
+    _, out = judge(ranked(*first, *prefers), GSD, SCALES, s)
+    assert out["evidence"]["sources_agree"] is True and out["verdict"] == "placed"
+    assert out["chosen"]["source"] == "splat" and out["source_bests"]["ortho"]["objective"] == 0.26
+    # ... or it does not: the renders still disagree
+    rejects = [refined(c, 0.15 if c.source == "ortho" else 0.30) for c in seeds]
+    _, out = judge(ranked(*first, *rejects), GSD, SCALES, s)
+    assert out["evidence"]["sources_agree"] is False and out["verdict"] == "ambiguous"
 
 
 def test_candidates_come_from_every_render_of_dtm_json():

@@ -29,7 +29,8 @@ from .correspond import (Correspondences, ground_correspondences, metres_per_mod
 from .georaster import write_zenith_geotiff
 from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
-from .verify import candidates_from_dtm, candidates_from_scale_checks, disputed_scales, judge, refine_candidates
+from .verify import (candidates_from_dtm, candidates_from_scale_checks, cross_candidates, disputed_scales, judge,
+                     refine_candidates)
 
 log = logging.getLogger(__name__)
 
@@ -75,7 +76,11 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
         if "W_px" in footprint else None
     matcher = KeypointMatcher(settings.fine.learned_weights) \
         if settings.fine.backend == "learned" and settings.fine.learned_weights else None
-    ranked = refine_candidates(candidates, images, sat.rgba(), settings.fine, gsd, footprint_scale, matcher)
+    sat_rgba = sat.rgba()
+    ranked = refine_candidates(candidates, images, sat_rgba, settings.fine, gsd, footprint_scale, matcher)
+    crossed = refine_candidates(cross_candidates(ranked, gsd, settings.verdict), images, sat_rgba, settings.fine,
+                                gsd, footprint_scale, matcher)
+    ranked = sorted(ranked + crossed, key=lambda c: c.objective, reverse=True)
     scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
     chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict, disputed)
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]

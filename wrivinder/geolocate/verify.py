@@ -1,16 +1,18 @@
 """Which placement to trust, and how much.
 
-The placement search's best peaks of every render (the photos' ground mosaic and the
-splat render) are each refined by fine alignment, and compared by the objective they
-reach there. A right placement tends to (1) be found by both renders, which share the
-geometry but not the pixels, (2) stand clear of the next distinct candidate of its own
-render after refinement, and (3) sit inside the searched scale range: a best peak at the
-edge of the range means the search wanted a scale it was not allowed, the mark of a
-match to the wrong place. A fourth reads the scale from the tile: where the dtm stage's
-coarse wide-scale search (:mod:`~wrivinder.dtm.scale_check`) matches clearly better outside
-the searched band, the footprint's scale (the camera height) is wrong, and a placement
-within the band, however clear, is a match elsewhere. The search's own peak-to-second ratio
-cannot tell by itself (wrong walks and right entrances score alike)."""
+The placement search's best peaks of every render (the photos' ground mosaic and the splat
+render) are each refined by fine alignment, and compared by the objective they reach there.
+A right placement tends to (1) be found by both renders, which share the geometry but not
+the pixels (where their bests disagree, each is refined on the other render too, so a
+search that missed a place its own pixels prefer is not read as dissent), (2) stand clear
+of the next distinct candidate of its own render after refinement, and (3) sit inside the
+searched scale range: a best peak at the edge of the range means the search wanted a scale
+it was not allowed, the mark of a match to the wrong place. A fourth reads the scale from
+the tile: where the dtm stage's coarse wide-scale search
+(:mod:`~wrivinder.dtm.scale_check`) matches clearly better outside the searched band, the
+footprint's scale (the camera height) is wrong, and a placement within the band, however
+clear, is a match elsewhere. The search's own peak-to-second ratio cannot tell by itself
+(wrong walks and right entrances score alike)."""
 
 from dataclasses import dataclass
 
@@ -24,12 +26,13 @@ from .settings import FineSettings, VerdictSettings
 @dataclass
 class Candidate:
     source: str  # the render it was found in and is refined on
-    rank: int  # among that render's peaks (0: the search's best)
+    rank: int  # among that render's peaks (0: the search's best; -1: a cross-check, see seeded_by)
     search: Placement
     search_score: float
     scale_factor: float  # x the footprint's scale
     fine: FineResult | None = None
     found_by: str = "search"  # or "scale_check": the best of the wide-scale check, outside the searched band
+    seeded_by: str | None = None  # a cross-check: another render's refined best, refined again on this one
 
     @property
     def placement(self) -> Placement:
@@ -46,7 +49,8 @@ class Candidate:
     def as_dict(self) -> dict:
         return {"source": self.source, "rank": self.rank, "search_score": self.search_score,
                 "scale_factor": self.scale_factor, "objective": self.objective,
-                "found_by": self.found_by, "refined": bool(self.fine is not None and self.fine.accepted),
+                "found_by": self.found_by, "seeded_by": self.seeded_by,
+                "refined": bool(self.fine is not None and self.fine.accepted),
                 "placement": self.placement.as_dict()}
 
 
@@ -92,9 +96,37 @@ def refine_candidates(candidates, renders: dict, sat_rgb, settings: FineSettings
     return sorted(candidates, key=lambda c: c.objective, reverse=True)
 
 
+def best_per_source(ranked: list[Candidate]) -> dict:
+    """Source -> its best candidate (``ranked`` is best objective first)."""
+    best_of = {}
+    for c in ranked:
+        best_of.setdefault(c.source, c)
+    return best_of
+
+
+def cross_candidates(ranked: list[Candidate], gsd: float, settings: VerdictSettings) -> list[Candidate]:
+    """Where the renders' bests disagree, each best placement seeded on every other render, to
+    be refined there. A render's search can miss a place its pixels prefer (V1's mosaic put its
+    peaks 66 m off at the x0.8 edge while the splat render found the truth); refined at the
+    other render's best, it says by its own objective whether it prefers that place to its
+    own. Renders that already agree need no cross-check."""
+    best_of = best_per_source(ranked)
+    if len(best_of) < 2 or _agreeing(best_of, gsd, settings):
+        return []
+    return [Candidate(other, -1, best.placement, best.search_score, best.scale_factor, found_by=best.found_by,
+                      seeded_by=best.source)
+            for best in best_of.values() for other in best_of if other != best.source]
+
+
 def _same_place(a: Candidate, b: Candidate, gsd: float, settings: VerdictSettings) -> bool:
     error = placement_error(a.placement, b.placement, gsd)
     return error["centre_error_m"] <= settings.agree_m and error["rotation_error_deg"] <= settings.agree_deg
+
+
+def _agreeing(best_of: dict, gsd: float, settings: VerdictSettings) -> list[Candidate]:
+    """The renders' bests that are at the same place as another render's best."""
+    return [c for c in best_of.values()
+            if any(_same_place(c, o, gsd, settings) for o in best_of.values() if o.source != c.source)]
 
 
 def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings,
@@ -102,12 +134,9 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
     """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
     evidence and a confidence in [0, 1]. ``disputed``: :func:`disputed_scales` of the dtm's
     scale checks (empty or None: the footprint's scale stands)."""
-    best_of = {}
-    for c in ranked:
-        best_of.setdefault(c.source, c)
+    best_of = best_per_source(ranked)
     # a placement two renders agree on beats a higher objective that only one of them has
-    agreed = [c for c in best_of.values() if any(_same_place(c, o, gsd, settings)
-                                                  for o in best_of.values() if o.source != c.source)]
+    agreed = _agreeing(best_of, gsd, settings)
     chosen = max(agreed or best_of.values(), key=lambda c: c.objective)
     rivals = [c for c in ranked if c.source == chosen.source and not _same_place(c, chosen, gsd, settings)]
     margin = chosen.objective - rivals[0].objective if rivals else float("inf")
