@@ -74,6 +74,7 @@ def test_reduced_search_finds_the_same_peaks_as_the_full_volume():
         assert abs(p.placement.rotation_deg - q.placement.rotation_deg) < 1e-3 and abs(p.score - q.score) < 1e-5
         assert abs(p.scale_factor - q.scale_factor) < 1e-4
     np.testing.assert_allclose(pooled_heatmap(full, 1.0, tile.shape[:2], 4), reduced.heat)
+    np.testing.assert_allclose(reduced.map_maxima(), full.map_maxima())  # each map's best, kept while searching
     assert reduced.best.nbytes * 3 * len(rotations) == full.scores.nbytes  # one map, not S x R
 
 

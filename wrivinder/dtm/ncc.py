@@ -39,18 +39,19 @@ def _masked_ncc(image_padded, pad, tile_shape, template, mask) -> np.ndarray:
     return _centres_on_tile(_match(image_padded, template, mask), pad, tile_shape, template.shape)
 
 
-def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int) -> np.ndarray:
-    """The same scores for the 3 x 3 centres around (y, x) only (NaN off the tile's grid)."""
+def _masked_ncc_at(image_padded, pad, tile_shape, template, mask, y: int, x: int, radius: int = 1) -> np.ndarray:
+    """The same scores for the (2 radius + 1)^2 centres around (y, x) only (NaN off the tile's grid)."""
     h, w = template.shape[:2]
-    top, left = pad - h // 2 + y - 1, pad - w // 2 + x - 1
-    out = np.full((3, 3), np.nan, np.float32)
+    n = 2 * radius + 1
+    top, left = pad - h // 2 + y - radius, pad - w // 2 + x - radius
+    out = np.full((n, n), np.nan, np.float32)
     r0, c0 = max(top, 0), max(left, 0)
-    r1, c1 = min(top + h + 2, image_padded.shape[0]), min(left + w + 2, image_padded.shape[1])
+    r1, c1 = min(top + h + n - 1, image_padded.shape[0]), min(left + w + n - 1, image_padded.shape[1])
     if r1 - r0 < h or c1 - c0 < w:
         return out
     res = _match(image_padded[r0:r1, c0:c1], template, mask)
     out[r0 - top:r0 - top + res.shape[0], c0 - left:c0 - left + res.shape[1]] = res
-    rows, cols = np.arange(y - 1, y + 2)[:, None], np.arange(x - 1, x + 2)[None, :]
+    rows, cols = np.arange(y - radius, y + radius + 1)[:, None], np.arange(x - radius, x + radius + 1)[None, :]
     out[(rows < 0) | (rows > tile_shape[0]) | (cols < 0) | (cols > tile_shape[1])] = np.nan
     return out
 
@@ -78,6 +79,14 @@ def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
     return {m: w for m, w in (("chroma", c), ("intensity", (1 - c) / 2), ("gradient", (1 - c) / 2)) if w > 0}
 
 
+def _channel(t, mode: str):
+    """One channel of a warped template and the mask it is matched under."""
+    mask = erode(t.mask, 2) if mode == "gradient" else t.mask
+    if mask.sum() < 16:
+        raise ValueError("the zenith render covers too little ground to match")
+    return _structure(t.rgb, mode), mask
+
+
 class NccSearch:
     """Masked NCC of one render's turned and scaled templates against the tile, map by map.
 
@@ -89,6 +98,7 @@ class NccSearch:
     def __init__(self, tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
                  weights: dict, tile_valid: np.ndarray | None = None):
         self.weights = weights
+        self.zenith_rgba, self.base_scale = zenith_rgba, base_scale
         self.rotations_deg = np.asarray(rotations_deg, float)
         self.scale_factors = np.asarray(scale_factors, float)
         self.templates = [[warp_template(zenith_rgba, r, base_scale * f) for r in rotations_deg]
@@ -107,11 +117,7 @@ class NccSearch:
         return self.tile_shape[0] + 1, self.tile_shape[1] + 1
 
     def _template(self, si: int, ri: int, mode: str):
-        t = self.templates[si][ri]
-        mask = erode(t.mask, 2) if mode == "gradient" else t.mask
-        if mask.sum() < 16:
-            raise ValueError("the zenith render covers too little ground to match")
-        return _structure(t.rgb, mode), mask
+        return _channel(self.templates[si][ri], mode)
 
     def score_map(self, si: int, ri: int) -> np.ndarray:
         out = np.zeros(self.map_shape, np.float32)
@@ -122,21 +128,36 @@ class NccSearch:
         return _weighted_by_cover(out, _tile_cover(self.valid_padded, self.pad, self.tile_shape,
                                                    self.templates[si][ri].mask))
 
-    def score_near(self, si: int, ri: int, y: int, x: int) -> np.ndarray:
-        out = np.zeros((3, 3), np.float32)
+    def _score_window(self, t, y: int, x: int, radius: int) -> np.ndarray:
+        """Template ``t``'s scores at the (2 radius + 1)^2 centres around (y, x)."""
+        out = np.zeros((2 * radius + 1,) * 2, np.float32)
         for m, w in self.weights.items():
-            out += w * _masked_ncc_at(self.images[m], self.pad, self.tile_shape, *self._template(si, ri, m), y, x)
+            out += w * _masked_ncc_at(self.images[m], self.pad, self.tile_shape, *_channel(t, m), y, x, radius)
         if self.valid_padded is None:
             return out
-        return _weighted_by_cover(out, self._cover_near(self.templates[si][ri].mask, y, x))
+        return _weighted_by_cover(out, self._cover_near(t.mask, y, x, radius))
 
-    def _cover_near(self, mask, y: int, x: int) -> np.ndarray:
-        """The tile cover of the 3 x 3 centres around (y, x)."""
+    def score_near(self, si: int, ri: int, y: int, x: int) -> np.ndarray:
+        return self._score_window(self.templates[si][ri], y, x, 1)
+
+    def score_around(self, rotation_deg: float, factor: float, y: int, x: int, radius: int):
+        """The best score of the render turned by any ``rotation_deg`` and scaled by any
+        ``factor`` (not only the grid's), over the centres within ``radius`` working pixels of
+        grid centre (y, x): (score, y, x), -inf where none lies on the tile."""
+        t = warp_template(self.zenith_rgba, rotation_deg, self.base_scale * factor)
+        out = self._score_window(t, y, x, radius)
+        out = np.where(np.isfinite(out), out, -np.inf)
+        dy, dx = np.unravel_index(out.argmax(), out.shape)
+        return float(out[dy, dx]), y + int(dy) - radius, x + int(dx) - radius
+
+    def _cover_near(self, mask, y: int, x: int, radius: int = 1) -> np.ndarray:
+        """The tile cover of the (2 radius + 1)^2 centres around (y, x)."""
         h, w = mask.shape
-        top, left = self.pad - h // 2 + y - 1, self.pad - w // 2 + x - 1
-        out = np.zeros((3, 3), np.float32)
-        window = self.valid_padded[max(top, 0):top + h + 2, max(left, 0):left + w + 2]
-        if window.shape[0] < h + 2 or window.shape[1] < w + 2 or top < 0 or left < 0:
+        n = 2 * radius + 1
+        top, left = self.pad - h // 2 + y - radius, self.pad - w // 2 + x - radius
+        out = np.zeros((n, n), np.float32)
+        window = self.valid_padded[max(top, 0):top + h + n - 1, max(left, 0):left + w + n - 1]
+        if window.shape[0] < h + n - 1 or window.shape[1] < w + n - 1 or top < 0 or left < 0:
             return out
         out[:] = cv2.matchTemplate(window, mask.astype(np.float32), cv2.TM_CCORR) / max(float(mask.sum()), 1.0)
         return out
@@ -175,7 +196,7 @@ def ncc_score_maps(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float,
             scores[si, ri] = search.score_map(si, ri)
             if progress is not None:
                 progress.update(1)
-    return ScoreMaps(scores, 1.0, search.rotations_deg, search.scale_factors)
+    return ScoreMaps(scores, 1.0, search.rotations_deg, search.scale_factors, search.score_around)
 
 
 def ncc_reduced_search(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: float, rotations_deg, scale_factors,
@@ -190,11 +211,14 @@ def ncc_reduced_search(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: fl
     best = np.full(search.map_shape, -np.inf, np.float32)
     arg = np.zeros(search.map_shape, np.int32)
     heat = None
+    maxima = np.zeros((S, R, 3))
     for si in range(S):
         for ri in range(R):
             score = search.score_map(si, ri)
             if inside is not None:
                 score[~inside] = -np.inf
+            y, x = np.unravel_index(score.argmax(), score.shape)
+            maxima[si, ri] = score[y, x], y, x
             better = score > best
             best[better], arg[better] = score[better], si * R + ri
             pooled = pooler(score)
@@ -203,4 +227,5 @@ def ncc_reduced_search(tile: np.ndarray, zenith_rgba: np.ndarray, base_scale: fl
             if progress is not None:
                 progress.update(1)
     return ReducedScores(best, arg, heat, 1.0, search.rotations_deg, search.scale_factors,
-                         lambda s, r, y, x: search.neighbourhood(s, r, y, x, inside))
+                         lambda s, r, y, x: search.neighbourhood(s, r, y, x, inside), maxima,
+                         search.score_around)

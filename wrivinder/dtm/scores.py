@@ -1,7 +1,9 @@
 """What every matcher returns: a score per candidate centre, rotation and scale, either
 kept whole (``ScoreMaps``) or reduced as it is computed (``ReducedScores``: the best over
 rotations and scales per centre, the pooled heatmap, and the neighbourhood of any peak
-recomputed on demand), so that a large tile is searched in bounded memory."""
+recomputed on demand), so that a large tile is searched in bounded memory. A matcher that
+can score any placement near a grid centre (NCC) passes that as ``rescore``, so peaks can
+be refined between the grid's angles and scales."""
 
 from dataclasses import dataclass
 from typing import Callable
@@ -19,6 +21,7 @@ class ScoreMaps:
     stride: float  # working pixels per grid cell
     rotations_deg: np.ndarray  # (R,)
     scale_factors: np.ndarray  # (S,)
+    rescore: Callable | None = None  # (rotation_deg, factor, y, x, radius) -> (score, y, x), or None
 
     def centre_of(self, x, y) -> np.ndarray:
         return np.array([x * self.stride, y * self.stride], float)
@@ -31,6 +34,13 @@ class ScoreMaps:
         """(H, W) best score over scales and rotations, and its flat (scale, rotation) index."""
         sc = self.scores
         return sc.max(axis=(0, 1)), sc.reshape(-1, *sc.shape[2:]).argmax(0)
+
+    def map_maxima(self) -> np.ndarray:
+        """(S, R, 3): each (scale, rotation) map's best (score, y, x)."""
+        S, R, _, W = self.scores.shape
+        flat = self.scores.reshape(S, R, -1)
+        arg = flat.argmax(-1)
+        return np.stack([np.take_along_axis(flat, arg[..., None], -1)[..., 0], arg // W, arg % W], -1)
 
     def neighbourhood(self, s: int, r: int, y: int, x: int) -> np.ndarray:
         """(3, 3, 3, 3) scores at (s, r, y, x) +- 1 each (rotations wrap; NaN off the grid)."""
@@ -58,6 +68,11 @@ class ReducedScores:
     rotations_deg: np.ndarray
     scale_factors: np.ndarray
     local: Callable[[int, int, int, int], np.ndarray]  # (s, r, y, x) -> its (3, 3, 3, 3) neighbourhood
+    maxima: np.ndarray  # (S, R, 3) each map's best (score, y, x), kept while searching
+    rescore: Callable | None = None  # as ScoreMaps.rescore
+
+    def map_maxima(self) -> np.ndarray:
+        return self.maxima
 
     def centre_of(self, x, y) -> np.ndarray:
         return np.array([x * self.stride, y * self.stride], float)

@@ -18,7 +18,7 @@ from ..zenith.png import read_rgba_png
 from .images import fill_off_ground, ground_extent, resample_tile
 from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
-from .peaks import confidence, find_peaks
+from .peaks import confidence, find_peaks, refine_between_nodes
 from .picture import heatmap_picture
 from .scale_check import judge_profile, scale_profile, wide_scales
 from .scores import ScoreMaps
@@ -80,7 +80,9 @@ def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: 
     searched = apply_prior(maps, grid, work_per_sat, settings.prior) if isinstance(maps, ScoreMaps) \
         else int(np.isfinite(maps.best).sum())
     radius = 0.5 * min(rgba.shape[:2]) * sat_per_zen * work_per_sat
-    peaks = find_peaks(maps, work_per_sat, sat_per_zen, (rgba.shape[1], rgba.shape[0]), settings.peaks, radius)
+    size = (rgba.shape[1], rgba.shape[0])
+    pool = find_peaks(maps, work_per_sat, sat_per_zen, size, 2 * settings.peaks + 1, radius)  # some merge when moved
+    peaks = refine_between_nodes(pool, maps, work_per_sat, sat_per_zen, size, settings.peaks, radius)
     return maps, peaks, {"work_per_sat_px": work_per_sat, "searched_centres": searched, "heatmap_stride_px": stride,
                          "rotation_prior": {"kind": settings.rotation_prior, **orientation}, **training}
 
