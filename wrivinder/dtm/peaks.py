@@ -103,7 +103,7 @@ def refine_between_nodes(peaks, maps, work_per_sat: float, base_scale_sat: float
     0.31 at 5), so the truth, up to half a 10-degree step away from the nearest node, can rank
     below noise matched by a smaller scale; each scale's bests are taken too, since the
     grid's raw scores favour the smallest template."""
-    if getattr(maps, "rescore", None) is None:
+    if maps.rescore is None:
         return peaks
     rot_step = _grid_step(maps.rotations_deg, 360.0)
     lo, hi = float(np.min(maps.scale_factors)), float(np.max(maps.scale_factors))

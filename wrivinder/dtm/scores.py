@@ -40,7 +40,7 @@ class ScoreMaps:
         S, R, _, W = self.scores.shape
         flat = self.scores.reshape(S, R, -1)
         arg = flat.argmax(-1)
-        return np.stack([np.take_along_axis(flat, arg[..., None], -1)[..., 0], arg // W, arg % W], -1)
+        return np.stack([flat.max(-1), arg // W, arg % W], -1)
 
     def neighbourhood(self, s: int, r: int, y: int, x: int) -> np.ndarray:
         """(3, 3, 3, 3) scores at (s, r, y, x) +- 1 each (rotations wrap; NaN off the grid)."""
