@@ -1,0 +1,158 @@
+"""Whether the verdict flags a placement that cannot be right: a tile that misses the scene.
+Issue 12's calibration had only two wrong placements (V2 at wrong camera heights); a tile
+that does not show the photos' ground is the other way a user gets one.
+
+    .venv/bin/python benchmarks/off_tile.py synth_density_03=results/synth_density_03 [...] [--tile OTHER.tif]
+
+For each finished run, one of two tiles that cannot hold the right answer:
+- without ``--tile``, the run's own tile with the ground it shows cut away: the render's true
+  outline (from the ground truth), grown by ``--margin-m``, is cut out by keeping the largest
+  strip of the tile beside it; a run whose strips cannot hold the render at the search's
+  largest scale is skipped;
+- with ``--tile``, another place's tile (another scene's, say), the footprint converted to
+  its pixel size.
+The dtm and geolocate stages then rerun on that tile with the config's settings, in a
+temporary folder (or under ``--keep``, where ``--reuse-dtm`` later judges the kept search
+again; nothing is written into the run or the scene). No camera can be placed
+right, so the verdict must be ``ambiguous`` (or the stages refuse the tile, recorded as
+``refused``). Appends one record per run (scene
+``<scene>_off_tile`` or ``<scene>_on_<tile's folder>``, with the fields verdict_calibration.py
+writes) to benchmarks/results/verdict_calibration.jsonl.
+"""
+
+import argparse
+import datetime
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import cv2  # noqa: F401  (before pycolmap)
+import numpy as np
+import rasterio
+import yaml
+from rasterio.windows import Window
+
+from results_table import git_commit  # same folder
+from sfm_benchmark import REPO, machine, scene_dir
+from wrivinder.config import dtm_settings, dtm_settings_from, geolocate_settings, geolocate_settings_from
+from wrivinder.dtm.stage import run_dtm
+from wrivinder.errors import InputError, StageError
+from wrivinder.geolocate.stage import run_geolocate
+from wrivinder.io import read_json, write_json
+from wrivinder.metrics import geolocation_errors, load_predictions
+from wrivinder.satellite import read_tile_grid
+from wrivinder.scene import load_ground_truth
+from wrivinder.splat.views import load_reconstruction
+from wrivinder.truth import true_placement
+from wrivinder.world2model import camera_centres
+from wrivinder.zenith.frame import ZenithFrame
+
+RENDERS = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
+
+
+def strip_beside(box: tuple, width: int, height: int, need_px: float) -> Window | None:
+    """The largest of the four strips of a width x height tile that lie wholly outside
+    ``box`` (col0, row0, col1, row1) and are at least ``need_px`` on each side; None if none is."""
+    c0, r0, c1, r1 = (int(np.floor(box[0])), int(np.floor(box[1])), int(np.ceil(box[2])), int(np.ceil(box[3])))
+    strips = [Window(0, 0, max(c0, 0), height), Window(min(c1, width), 0, width - min(c1, width), height),
+              Window(0, 0, width, max(r0, 0)), Window(0, min(r1, height), width, height - min(r1, height))]
+    fits = [s for s in strips if min(s.width, s.height) >= need_px]
+    return max(fits, key=lambda s: s.width * s.height) if fits else None
+
+
+def write_strip(tile: Path, window: Window, out: Path) -> None:
+    with rasterio.open(tile) as src:
+        profile = {**src.profile, "width": int(window.width), "height": int(window.height),
+                   "transform": src.window_transform(window)}
+        with rasterio.open(out, "w", **profile) as dst:
+            dst.write(src.read(window=window))
+
+
+def cut_tile(config: dict, run: Path, root: Path, truth_table, margin_m: float, work: Path) -> dict:
+    """The run's own tile less the ground it shows: {"tile", "record"} or {"skipped", "record"}."""
+    tile = root / "satellite.tif"
+    grid = read_tile_grid(tile)
+    frame = ZenithFrame.from_dict(read_json(run / "zenith.json")["zenith"])
+    truth = true_placement(frame, camera_centres(load_reconstruction(run / "sparse")), truth_table, grid,
+                           config["world2model"]["ransac_max_error_m"])
+    outline, margin_px = truth.outline(), margin_m / float(np.mean(grid.ground_sampling_distance_m()))
+    box = (*(outline.min(axis=0) - margin_px), *(outline.max(axis=0) + margin_px))
+    footprint = read_json(run / "footprint.json")
+    need_px = max(footprint["W_px"], footprint["H_px"]) * max(config["dtm"]["scales"])
+    record = {"tile_px": [grid.width, grid.height], "cut_box_px": [round(float(v)) for v in box],
+              "render_need_px": round(need_px)}
+    window = strip_beside(box, grid.width, grid.height, need_px)
+    if window is None:
+        return {"skipped": f"no strip of the tile beside the true footprint holds {need_px:.0f} px", "record": record}
+    record["strip_px"] = [int(window.col_off), int(window.row_off), int(window.width), int(window.height)]
+    write_strip(tile, window, work / "satellite_off.tif")
+    return {"tile": work / "satellite_off.tif", "footprint": run / "footprint.json", "record": record}
+
+
+def other_tile(run: Path, tile: Path, work: Path) -> dict:
+    """Another place's tile, with the run's footprint in that tile's pixels."""
+    gsd = read_tile_grid(tile).ground_sampling_distance_m()
+    footprint = read_json(run / "footprint.json")
+    write_json(work / "footprint.json", {**footprint, "satellite_gsd_m": list(gsd),
+                                         "W_px": footprint["W_m"] / gsd[0], "H_px": footprint["H_m"] / gsd[1]})
+    return {"tile": tile, "footprint": work / "footprint.json", "record": {"tile": str(tile)}}
+
+
+def off_tile_run(config: dict, scene: str, run: Path, margin_m: float, tile: Path | None, work: Path,
+                 reuse_dtm: bool = False) -> dict:
+    root = scene_dir(config, scene)
+    truth_table = load_ground_truth(root / "cameras_gt.csv", [p.name for p in (root / "images").iterdir()])
+    if tile is None:
+        name, chosen = f"{scene}_off_tile", cut_tile(config, run, root, truth_table, margin_m, work)
+    else:
+        name, chosen = f"{scene}_on_{tile.parent.name}", other_tile(run, tile, work)
+    record = {"scene": name, "model": 0, **chosen["record"]}
+    if "skipped" in chosen:
+        return {**record, "skipped": chosen["skipped"]}
+    renders = {source: str(run / file) for source, file in RENDERS.items()}
+    t0 = time.perf_counter()
+    try:
+        if not (reuse_dtm and (work / "dtm.json").is_file()):
+            run_dtm(renders, chosen["footprint"], chosen["tile"], work / "dtm_heatmap.npy", work / "dtm_heatmap.png",
+                    work / "dtm.json", dtm_settings_from({**dtm_settings(config), "threads": 2}))
+    except (InputError, StageError) as err:  # the stages' refusal (a render larger than the tile): no answer given
+        return {**record, "verdict": "refused", "refusal": str(err), "seconds": round(time.perf_counter() - t0)}
+    report = run_geolocate(work / "dtm.json", renders, run / "zenith.json", chosen["footprint"], run / "sparse",
+                           run / "splat.ply", chosen["tile"], work / "cameras_model.csv", work / "geolocate.json",
+                           geolocate_settings_from(geolocate_settings(config)))
+    errors = geolocation_errors(load_predictions(work / "cameras_model.csv"), truth_table)
+    check = report["placement_check"]
+    return {**record, "cameras": errors["evaluated"], "mean_m": errors["mean_m"], "verdict": report["verdict"],
+            "confidence": report["confidence"], "doubts": check.get("doubts", []), "evidence": check["evidence"],
+            "candidates": [{k: c[k] for k in ("source", "rank", "search_score", "scale_factor", "objective",
+                                              "seeded_by", "placement")} for c in check["candidates"]],
+            "seconds": round(time.perf_counter() - t0)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+", help="scene=run folder (a finished run of that scene)")
+    parser.add_argument("--margin-m", type=float, default=20.0, help="ground cut round the true footprint")
+    parser.add_argument("--tile", type=Path, help="another place's tile to search instead of the cut own tile")
+    parser.add_argument("--keep", type=Path, help="keep each run's dtm and geolocate outputs under this folder")
+    parser.add_argument("--reuse-dtm", action="store_true",
+                        help="judge again from the dtm.json kept under --keep (a new verdict, the same search)")
+    args = parser.parse_args()
+    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    stamp = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "commit": git_commit(),
+             "machine": machine()}
+    out = REPO / "benchmarks" / "results" / "verdict_calibration.jsonl"
+    for scene, folder in (run.split("=", 1) for run in args.runs):
+        with tempfile.TemporaryDirectory() as tmp:
+            work = args.keep / f"{scene}_{args.tile.parent.name if args.tile else 'cut'}" if args.keep else Path(tmp)
+            work.mkdir(parents=True, exist_ok=True)
+            record = off_tile_run(config, scene, Path(folder), args.margin_m, args.tile, work, args.reuse_dtm)
+        print(json.dumps(record), flush=True)
+        if "skipped" not in record:
+            with out.open("a") as fh:
+                fh.write(json.dumps({**stamp, **record}) + "\n")
+
+
+if __name__ == "__main__":
+    main()
