@@ -141,10 +141,11 @@ geolocate:
     candidates_per_source: 3   # best peaks of each render refined by fine alignment
     agree_m: 5.0               # the two renders' best placements closer than this (and agree_deg) agree
     agree_deg: 10.0
-    margin_full: 0.05          # objective lead over the next distinct candidate that counts as clear
+    margin_full: 0.1           # lead at the place over its next distinct candidate, in every render, that counts as clear
+    prominence_full: 1.2       # ... and the search's score there this many times its best elsewhere
     edge_factor: 0.5           # confidence halved when the best wants a scale at the range's edge ...
     scale_dispute_ratio: 1.1   # ... or when the dtm's wide-scale check's best z-score is 10 % higher outside the range
-    min_confidence: 0.6        # below this: ambiguous (two renders that disagree give at most 0.5)
+    min_confidence: 0.6        # below this: ambiguous (two renders that disagree give 0)
   merge:                       # a scene's SfM models geolocated on their own check each other
     agree_m: 30.0              # models agree when the photos linking them are placed this close (median)
     link_min_inliers: 100      # a pair verified across models links them with this many inliers

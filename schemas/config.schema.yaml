@@ -205,6 +205,7 @@ properties:
           agree_m: {type: number, exclusiveMinimum: 0}
           agree_deg: {type: number, exclusiveMinimum: 0}
           margin_full: {type: number, exclusiveMinimum: 0}
+          prominence_full: {type: number, exclusiveMinimum: 1}
           edge_factor: {type: number, minimum: 0, maximum: 1}
           scale_dispute_ratio: {type: number, minimum: 1}
           min_confidence: {type: number, minimum: 0, maximum: 1}

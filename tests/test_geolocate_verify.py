@@ -23,10 +23,26 @@ def ranked(*cands):
 
 def test_agreeing_renders_with_a_clear_lead_are_placed():
     _, out = judge(ranked(cand("ortho", 0, 100, 100, 0.60), cand("ortho", 1, 300, 100, 0.40),
-                       cand("splat", 0, 102, 101, 0.50), cand("splat", 1, 50, 300, 0.45)), GSD, SCALES,
+                       cand("splat", 0, 102, 101, 0.50), cand("splat", 1, 50, 300, 0.35)), GSD, SCALES,
                 VerdictSettings())
     assert out["verdict"] == "placed" and out["confidence"] == 1.0
     assert out["chosen"]["source"] == "ortho" and out["evidence"]["sources_agree"] is True
+    assert out["evidence"]["leads"] == {"ortho": 0.6 - 0.4, "splat": 0.5 - 0.35}
+
+
+def test_a_render_that_prefers_the_place_by_a_hair_does_not_confirm_it():
+    # synth_density_03's renders on another place's tile (V1's): the mosaic leads clearly at a
+    # look-alike, the splat render prefers the same place to its own peaks by 0.036
+    s = VerdictSettings()
+    cands = ranked(cand("ortho", 0, 100, 100, 0.53), cand("ortho", 1, 300, 100, 0.42),
+                   cand("splat", -1, 101, 100, 0.446), cand("splat", 0, 50, 300, 0.41))
+    _, out = judge(cands, GSD, SCALES, s)
+    assert out["evidence"]["sources_agree"] is True and out["verdict"] == "ambiguous"
+    assert out["confidence"] == min(1.0, (0.446 - 0.41) / s.margin_full)
+    assert any("splat render prefers this place" in d for d in out["doubts"])
+    # the same lead on the render chosen is doubted as a thin margin
+    _, thin = judge(ranked(cand("splat", 0, 100, 100, 0.446), cand("splat", 1, 50, 300, 0.41)), GSD, SCALES, s)
+    assert thin["verdict"] == "ambiguous" and thin["evidence"]["margin"] < s.margin_full
 
 
 def test_agreement_beats_a_higher_objective_only_one_render_has():
@@ -34,6 +50,25 @@ def test_agreement_beats_a_higher_objective_only_one_render_has():
                        cand("splat", 0, 101, 100, 0.50)), GSD, SCALES, VerdictSettings())
     # the splat render's best agrees with nothing the mosaic ranks first: sources disagree
     assert out["evidence"]["sources_agree"] is False and out["verdict"] == "ambiguous"
+
+
+def test_a_place_the_search_barely_singled_out_is_ambiguous_however_clear_the_refinement():
+    # synth_density_03's renders on R1's tile: both refine clearly best at one look-alike, but
+    # the search scored it only x1.008 and x1.002 above its best elsewhere
+    def peak(source, rank, x, y, search, objective):
+        c = cand(source, rank, x, y, objective)
+        c.search_score = search
+        return c
+    s = VerdictSettings()
+    cands = ranked(peak("ortho", 0, 100, 100, 0.502, 0.60), peak("ortho", 1, 300, 100, 0.498, 0.47),
+                   peak("splat", 0, 101, 100, 0.484, 0.55), peak("splat", 1, 50, 300, 0.483, 0.33))
+    _, out = judge(cands, GSD, SCALES, s)
+    assert out["evidence"]["sources_agree"] is True and min(out["evidence"]["leads"].values()) > s.margin_full
+    assert abs(out["evidence"]["search_prominence"] - 0.502 / 0.498) < 1e-9 and out["verdict"] == "ambiguous"
+    assert any("the search found this place only" in d for d in out["doubts"])
+    # the same refinement where the search stood out (x1.3 in the mosaic) is placed
+    cands[0].search_score = 0.65
+    assert judge(cands, GSD, SCALES, s)[1]["verdict"] == "placed"
 
 
 def test_disagreement_edge_scale_and_thin_margin_are_each_doubted():
@@ -63,11 +98,12 @@ def test_renders_that_disagree_are_cross_checked_at_each_others_best():
         c = cand(seed.source, -1, *seed.placement.centre_px, objective)
         c.seeded_by = seed.seeded_by
         return c
-    # the mosaic, refined at the splat render's best, prefers it to its own peaks: agreed
-    prefers = [refined(c, 0.26 if c.source == "ortho" else 0.30) for c in seeds]
+    # the mosaic, refined at the splat render's best, prefers it clearly to its own peaks:
+    # agreed (V1's mosaic: 0.682 there against 0.17-0.18 at its own peaks)
+    prefers = [refined(c, 0.40 if c.source == "ortho" else 0.30) for c in seeds]
     _, out = judge(ranked(*first, *prefers), GSD, SCALES, s)
     assert out["evidence"]["sources_agree"] is True and out["verdict"] == "placed"
-    assert out["chosen"]["source"] == "splat" and out["source_bests"]["ortho"]["objective"] == 0.26
+    assert out["chosen"]["source"] == "splat" and out["source_bests"]["ortho"]["objective"] == 0.40
     # ... or it does not: the renders still disagree
     rejects = [refined(c, 0.15 if c.source == "ortho" else 0.30) for c in seeds]
     _, out = judge(ranked(*first, *rejects), GSD, SCALES, s)

@@ -44,7 +44,8 @@ class VerdictSettings:
     candidates_per_source: int = 3  # best peaks of each render refined by fine alignment
     agree_m: float = 5.0  # two placements closer than this (and agree_deg) are the same place
     agree_deg: float = 10.0
-    margin_full: float = 0.05  # objective lead over the next distinct candidate that counts as clear
+    margin_full: float = 0.1  # every render's lead at the place over its next distinct candidate that counts as clear
+    prominence_full: float = 1.2  # a search score this many times the best elsewhere singles a place out
     edge_factor: float = 0.5  # confidence x this when the best wants a scale at the searched range's edge
     scale_dispute_ratio: float = 1.1  # ... or when the dtm's wide-scale check's best z is this much higher outside it
     min_confidence: float = 0.6  # below this the verdict is ambiguous (renders that disagree stay below)

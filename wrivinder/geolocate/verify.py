@@ -5,14 +5,16 @@ render) are each refined by fine alignment, and compared by the objective they r
 A right placement tends to (1) be found by both renders, which share the geometry but not
 the pixels (where their bests disagree, each is refined on the other render too, so a
 search that missed a place its own pixels prefer is not read as dissent), (2) stand clear
-of the next distinct candidate of its own render after refinement, and (3) sit inside the
+of the next distinct candidate of every render after refinement, and (3) sit inside the
 searched scale range: a best peak at the edge of the range means the search wanted a scale
 it was not allowed, the mark of a match to the wrong place. A fourth reads the scale from
 the tile: where the dtm stage's coarse wide-scale search
 (:mod:`~wrivinder.dtm.scale_check`) matches clearly better outside the searched band, the
 footprint's scale (the camera height) is wrong, and a placement within the band, however
-clear, is a match elsewhere. The search's own peak-to-second ratio cannot tell by itself
-(wrong walks and right entrances score alike)."""
+clear, is a match elsewhere. The search's own peak-to-second ratio could not tell by itself
+on plain NCC (wrong walks and right entrances scored alike); on the fused channels and the
+rescored peaks a right match stands out of the search, and a look-alike on a tile of
+another place does not, so it enters beside the leads (:func:`search_prominence`)."""
 
 from dataclasses import dataclass
 
@@ -129,28 +131,66 @@ def _agreeing(best_of: dict, gsd: float, settings: VerdictSettings) -> list[Cand
             if any(_same_place(c, o, gsd, settings) for o in best_of.values() if o.source != c.source)]
 
 
+def leads_at(ranked: list[Candidate], place: Candidate, gsd: float, settings: VerdictSettings) -> dict:
+    """Render -> how far its best objective at ``place`` beats its best anywhere else: what
+    each render says of that place on its own (-inf: no candidate of it there, its best is
+    elsewhere; inf: it has no candidate elsewhere)."""
+    leads = {}
+    for source in dict.fromkeys(c.source for c in ranked):
+        mine = [c for c in ranked if c.source == source]
+        here = [c.objective for c in mine if _same_place(c, place, gsd, settings)]
+        away = [c.objective for c in mine if not _same_place(c, place, gsd, settings)]
+        lead = max(here) - max(away) if here and away else (np.inf if here else -np.inf)
+        leads[source] = -np.inf if np.isnan(lead) else float(lead)
+    return leads
+
+
+def search_prominence(ranked: list[Candidate], place: Candidate, gsd: float, settings: VerdictSettings) -> float:
+    """How far the placement search itself singled the place out: the highest, over the
+    renders whose own search peaks include it, of its search score over that render's best
+    peak elsewhere (inf: no peak elsewhere; 1.0 where no render's search found the place).
+    A look-alike on a tile of another place wins the search by a hair (1.00-1.16 on
+    synth_density_03's renders on V1's and R1's tiles); a right match stands out (1.20-1.77)."""
+    best = 1.0
+    for source in dict.fromkeys(c.source for c in ranked):
+        own = [c for c in ranked if c.source == source and c.found_by == "search" and c.seeded_by is None]
+        here = [c.search_score for c in own if _same_place(c, place, gsd, settings)]
+        away = [c.search_score for c in own if not _same_place(c, place, gsd, settings)]
+        if here:
+            best = max(best, max(here) / max(away) if away and max(away) > 0 else np.inf)
+    return float(best)
+
+
 def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSettings,
           disputed: dict | None = None) -> tuple[Candidate, dict]:
     """The chosen candidate and the verdict on it: ``placed`` or ``ambiguous``, with the
     evidence and a confidence in [0, 1]. ``disputed``: :func:`disputed_scales` of the dtm's
-    scale checks (empty or None: the footprint's scale stands)."""
+    scale checks (empty or None: the footprint's scale stands).
+
+    The confidence is the weaker of two leads, each scaled to [0, 1]: every render's lead at
+    the chosen place over its other candidates after refinement (the weakest render's, in
+    units of ``margin_full``: a render that only just prefers the place, or prefers another,
+    does not confirm it, however clear the other's lead: synth_density_03's renders on V1's
+    tile settled on one look-alike by 0.11 and 0.036), and how far the search singled the
+    place out (:func:`search_prominence`, full at ``prominence_full``)."""
     best_of = best_per_source(ranked)
     # a placement two renders agree on beats a higher objective that only one of them has
     agreed = _agreeing(best_of, gsd, settings)
     chosen = max(agreed or best_of.values(), key=lambda c: c.objective)
-    rivals = [c for c in ranked if c.source == chosen.source and not _same_place(c, chosen, gsd, settings)]
-    margin = chosen.objective - rivals[0].objective if rivals else float("inf")
+    leads = leads_at(ranked, chosen, gsd, settings)
+    margin = leads[chosen.source]
+    prominence = search_prominence(ranked, chosen, gsd, settings)
     lo, hi = min(scale_range), max(scale_range)
     at_edge = chosen.found_by == "search" and len(scale_range) > 1 \
         and (chosen.scale_factor <= lo + 1e-6 or chosen.scale_factor >= hi - 1e-6)
     disputed = disputed or {}
     evidence = {"sources_agree": bool(agreed) if len(best_of) > 1 else None,
-                "margin": float(margin), "margin_full": settings.margin_full,
+                "margin": float(margin), "leads": leads, "margin_full": settings.margin_full,
+                "search_prominence": prominence, "prominence_full": settings.prominence_full,
                 "scale_at_range_edge": bool(at_edge), "scale_disputed_by": sorted(disputed)}
-    terms = [min(1.0, max(0.0, margin / settings.margin_full))]
-    if evidence["sources_agree"] is not None:
-        terms.append(1.0 if agreed else 0.0)
-    confidence = float(np.mean(terms)) * (settings.edge_factor if at_edge or disputed else 1.0)
+    terms = [min(1.0, max(0.0, lead / settings.margin_full)) for lead in leads.values()]
+    terms.append(min(1.0, (prominence - 1.0) / (settings.prominence_full - 1.0)))
+    confidence = float(min(terms)) * (settings.edge_factor if at_edge or disputed else 1.0)
     reasons = []
     if evidence["sources_agree"] is False:
         reasons.append("the ground mosaic and the splat render put the scene in different places")
@@ -166,6 +206,11 @@ def judge(ranked: list[Candidate], gsd: float, scale_range, settings: VerdictSet
                        f"a best guess: rerun with the camera height corrected")
     if margin < settings.margin_full:
         reasons.append(f"the next distinct candidate scores within {margin:.3f} of the best after refinement")
+    if prominence < settings.prominence_full:
+        reasons.append(f"the search found this place only x{prominence:.3f} above its best elsewhere")
+    for name, lead in leads.items():
+        if name != chosen.source and 0 < lead < settings.margin_full:
+            reasons.append(f"the {name} render prefers this place to its other candidates by only {lead:.3f}")
     verdict = "placed" if confidence >= settings.min_confidence else "ambiguous"
     return chosen, {"verdict": verdict, "confidence": confidence, "min_confidence": settings.min_confidence,
             "chosen": chosen.as_dict(), "evidence": evidence, "doubts": reasons,
