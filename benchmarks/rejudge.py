@@ -56,9 +56,9 @@ def main():
     for name, folder in (run.split("=", 1) for run in args.runs):
         r = rejudge(Path(folder), config)
         e = r["evidence"]
-        leads = " ".join(f"{k} {v:.3f}" for k, v in e["leads"].items())
+        leads = " ".join(f"{k} {v:.3f}" for k, v in e.get("leads", {}).items())
         print(f"{name:28s} was {r['old'][0]} {r['old'][1]:.2f} -> {r['new'][0]} {r['new'][1]:.2f}  leads {leads}  "
-              f"search x{e['search_prominence']:.3f}  edge {e['scale_at_range_edge']}  "
+              f"search x{e.get('search_prominence', float('nan')):.3f}  edge {e['scale_at_range_edge']}  "
               f"disputed {e['scale_disputed_by']}  | {'; '.join(r['doubts'])}")
 
 
