@@ -149,8 +149,8 @@ def search_prominence(ranked: list[Candidate], place: Candidate, gsd: float, set
     """How far the placement search itself singled the place out: the highest, over the
     renders whose own search peaks include it, of its search score over that render's best
     peak elsewhere (inf: no peak elsewhere; 1.0 where no render's search found the place).
-    A look-alike on a tile of another place wins the search by a hair (1.00-1.16 on
-    synth_density_03's renders on V1's and R1's tiles); a right match stands out (1.20-1.77)."""
+    A look-alike on a tile that does not show the scene wins the search by little (x1.00-1.29
+    over ten such runs, benchmarks/off_tile.py); right matches stood out at x1.38-1.97."""
     best = 1.0
     for source in dict.fromkeys(c.source for c in ranked):
         own = [c for c in ranked if c.source == source and c.found_by == "search" and c.seeded_by is None]
