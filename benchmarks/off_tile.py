@@ -40,6 +40,7 @@ from wrivinder.dtm.stage import run_dtm
 from wrivinder.errors import InputError, StageError
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.io import read_json, write_json
+from wrivinder.metric.footprint import in_tile_pixels
 from wrivinder.metrics import geolocation_errors, load_predictions
 from wrivinder.satellite import read_tile_grid
 from wrivinder.scene import load_ground_truth
@@ -92,10 +93,7 @@ def cut_tile(config: dict, run: Path, root: Path, truth_table, margin_m: float, 
 
 def other_tile(run: Path, tile: Path, work: Path) -> dict:
     """Another place's tile, with the run's footprint in that tile's pixels."""
-    gsd = read_tile_grid(tile).ground_sampling_distance_m()
-    footprint = read_json(run / "footprint.json")
-    write_json(work / "footprint.json", {**footprint, "satellite_gsd_m": list(gsd),
-                                         "W_px": footprint["W_m"] / gsd[0], "H_px": footprint["H_m"] / gsd[1]})
+    write_json(work / "footprint.json", in_tile_pixels(read_json(run / "footprint.json"), tile))
     return {"tile": tile, "footprint": work / "footprint.json", "record": {"tile": str(tile)}}
 
 

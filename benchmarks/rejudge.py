@@ -18,7 +18,7 @@ import yaml
 from sfm_benchmark import REPO  # same folder; puts the repository on sys.path
 from wrivinder.config import geolocate_settings, geolocate_settings_from
 from wrivinder.geolocate.fine import FineResult
-from wrivinder.geolocate.verify import Candidate, disputed_scales, judge
+from wrivinder.geolocate.verify import Candidate, judge, scale_evidence
 from wrivinder.io import read_json
 from wrivinder.placement import Placement
 
@@ -38,12 +38,9 @@ def recorded_candidates(check: dict) -> list[Candidate]:
 def rejudge(folder: Path, config: dict) -> dict:
     report, dtm = read_json(folder / "geolocate.json"), read_json(folder / "dtm.json")
     settings = geolocate_settings_from(geolocate_settings(config)).verdict
-    gsd = report["satellite_gsd_m"]
-    gsd = sum(gsd) / len(gsd) if isinstance(gsd, list) else float(gsd)
-    checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
-    scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
-    _, verdict = judge(recorded_candidates(report["placement_check"]), gsd, scale_range, settings,
-                       disputed_scales(checks, settings.scale_dispute_ratio))
+    scale_range, disputed = scale_evidence(dtm, settings.scale_dispute_ratio)
+    _, verdict = judge(recorded_candidates(report["placement_check"]), float(report["satellite_gsd_m"]), scale_range,
+                       settings, disputed)
     return {"old": (report["verdict"], report["confidence"]), "new": (verdict["verdict"], verdict["confidence"]),
             "evidence": verdict["evidence"], "doubts": verdict["doubts"]}
 

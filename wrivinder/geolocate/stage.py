@@ -29,8 +29,8 @@ from .correspond import (Correspondences, ground_correspondences, metres_per_mod
 from .georaster import write_zenith_geotiff
 from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
-from .verify import (candidates_from_dtm, candidates_from_scale_checks, cross_candidates, disputed_scales, judge,
-                     refine_candidates)
+from .verify import (candidates_from_dtm, candidates_from_scale_checks, cross_candidates, judge, refine_candidates,
+                     scale_evidence)
 
 log = logging.getLogger(__name__)
 
@@ -61,8 +61,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     frame = ZenithFrame.from_dict(zenith_report["zenith"])
     up_model = np.asarray(frame.rotation[2], float)
     dtm = read_dtm(dtm_json, (frame.width, frame.height))
-    scale_checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
-    disputed = disputed_scales(scale_checks, settings.verdict.scale_dispute_ratio)
+    scale_range, disputed = scale_evidence(dtm, settings.verdict.scale_dispute_ratio)
     candidates = candidates_from_dtm(dtm, settings.verdict.candidates_per_source) \
         + candidates_from_scale_checks(disputed)
     images = {name: read_rgba_png(renders[name], (frame.width, frame.height))
@@ -81,7 +80,6 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     crossed = refine_candidates(cross_candidates(ranked, gsd, settings.verdict), images, sat_rgba, settings.fine,
                                 gsd, footprint_scale, matcher)
     ranked = sorted(ranked + crossed, key=lambda c: c.objective, reverse=True)
-    scale_range = dtm.get("heatmap", {}).get("scale_factors") or [1.0]
     chosen, verdict = judge(ranked, gsd, scale_range, settings.verdict, disputed)
     fine, placement, rgba = chosen.fine, chosen.placement, images[chosen.source]
 

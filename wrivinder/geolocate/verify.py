@@ -79,6 +79,13 @@ def disputed_scales(scale_checks: dict, ratio: float) -> dict:
     return {}
 
 
+def scale_evidence(dtm: dict, dispute_ratio: float) -> tuple[list, dict]:
+    """From dtm.json: the scale factors the search covered, and :func:`disputed_scales` of its
+    renders' wide-scale checks."""
+    checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
+    return dtm.get("heatmap", {}).get("scale_factors") or [1.0], disputed_scales(checks, dispute_ratio)
+
+
 def candidates_from_scale_checks(disputed: dict) -> list[Candidate]:
     """The wide-scale check's best of every render that disputes the footprint's scale: the
     best guess where the camera height behind that scale is wrong."""
@@ -131,15 +138,22 @@ def _agreeing(best_of: dict, gsd: float, settings: VerdictSettings) -> list[Cand
             if any(_same_place(c, o, gsd, settings) for o in best_of.values() if o.source != c.source)]
 
 
+def _split_at(cands: list[Candidate], place: Candidate, gsd: float, settings: VerdictSettings, value) -> tuple:
+    """``value`` of each candidate at ``place``, and of each elsewhere."""
+    here, away = [], []
+    for c in cands:
+        (here if _same_place(c, place, gsd, settings) else away).append(value(c))
+    return here, away
+
+
 def leads_at(ranked: list[Candidate], place: Candidate, gsd: float, settings: VerdictSettings) -> dict:
     """Render -> how far its best objective at ``place`` beats its best anywhere else: what
     each render says of that place on its own (-inf: no candidate of it there, its best is
     elsewhere; inf: it has no candidate elsewhere)."""
     leads = {}
     for source in dict.fromkeys(c.source for c in ranked):
-        mine = [c for c in ranked if c.source == source]
-        here = [c.objective for c in mine if _same_place(c, place, gsd, settings)]
-        away = [c.objective for c in mine if not _same_place(c, place, gsd, settings)]
+        here, away = _split_at([c for c in ranked if c.source == source], place, gsd, settings,
+                               lambda c: c.objective)
         lead = max(here) - max(away) if here and away else (np.inf if here else -np.inf)
         leads[source] = -np.inf if np.isnan(lead) else float(lead)
     return leads
@@ -154,8 +168,7 @@ def search_prominence(ranked: list[Candidate], place: Candidate, gsd: float, set
     best = 1.0
     for source in dict.fromkeys(c.source for c in ranked):
         own = [c for c in ranked if c.source == source and c.found_by == "search" and c.seeded_by is None]
-        here = [c.search_score for c in own if _same_place(c, place, gsd, settings)]
-        away = [c.search_score for c in own if not _same_place(c, place, gsd, settings)]
+        here, away = _split_at(own, place, gsd, settings, lambda c: c.search_score)
         if here:
             best = max(best, max(here) / max(away) if away and max(away) > 0 else np.inf)
     return float(best)

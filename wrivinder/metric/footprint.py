@@ -54,6 +54,13 @@ def coverage_box(alpha: np.ndarray, threshold: float = 0.5):
     return [int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1]
 
 
+def in_tile_pixels(footprint: dict, satellite) -> dict:
+    """The footprint with its size in the pixels of a tile (and that tile's ground sampling)."""
+    gsd = read_tile_grid(satellite).ground_sampling_distance_m()
+    return {**footprint, "satellite_gsd_m": list(gsd), "W_px": footprint["W_m"] / gsd[0],
+            "H_px": footprint["H_m"] / gsd[1]}
+
+
 def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: MetricSettings, sparse_dir=None,
                images_dir=None, scene_json=None) -> dict:
     zenith = read_json(zenith_json)
@@ -68,8 +75,7 @@ def run_metric(zenith_json, zenith_png, satellite, footprint_out, settings: Metr
               "covered_W_m": None if box is None else (box[2] - box[0]) * metres_per_px,
               "covered_H_m": None if box is None else (box[3] - box[1]) * metres_per_px}
     if satellite is not None and Path(satellite).is_file():
-        gsd = read_tile_grid(satellite).ground_sampling_distance_m()
-        report.update(satellite_gsd_m=list(gsd), W_px=report["W_m"] / gsd[0], H_px=report["H_m"] / gsd[1])
+        report = in_tile_pixels(report, satellite)
     write_json(footprint_out, report)
     log.info("metric: %.4g m per model unit (%s), zenith %.1f x %.1f m", scale.metres_per_unit, scale.method,
              report["W_m"], report["H_m"])
