@@ -38,7 +38,7 @@ test: $(STAMP) $(LEARNED_STAMP)
 # benchmarks/results/ and appended to its history with the date and commit; the trend plot and
 # the Snakemake report (results/report.html) that shows both.
 nightly: $(STAMP)
-	PATH=$(abspath $(BIN)):$$PATH python benchmarks/results_table.py --cores $(CORES) --target all_scenes
+	PATH=$(abspath $(BIN)):$$PATH python -m benchmarks.results_table --cores $(CORES) --target all_scenes
 	PATH=$(abspath $(BIN)):$$PATH snakemake --cores $(CORES) results/trend.png
 	PATH=$(abspath $(BIN)):$$PATH snakemake --report results/report.html all_scenes
 

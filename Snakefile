@@ -1,6 +1,11 @@
 # wrivinder: geolocate ground photos on a satellite tile. Stages live in rules/*.smk;
 # algorithms in the wrivinder/ library. See ../shared/DESIGN.md and README.md.
+from pathlib import Path
+
 from snakemake.utils import min_version, validate
+
+from wrivinder import config as wcfg
+from wrivinder.registry import SceneRegistry
 
 min_version("9.0")
 
@@ -9,6 +14,9 @@ configfile: "config.yaml"
 
 
 validate(config, "schemas/config.schema.yaml")
+SETTINGS = wcfg.workflow_settings(config)  # every stage's settings; a key no stage has stops here
+REGISTRY = SceneRegistry.from_config(config, Path(workflow.basedir))
+validate(REGISTRY.entries, "schemas/scenes.schema.yaml")
 
 
 report: "report/workflow.rst"
@@ -21,6 +29,7 @@ include: "rules/scene.smk"
 include: "rules/sfm.smk"
 include: "rules/splat.smk"
 include: "rules/zenith.smk"
+include: "rules/metric.smk"
 include: "rules/dtm.smk"
 include: "rules/geolocate.smk"
 include: "rules/report.smk"

@@ -1,20 +1,15 @@
-# wrivinder configuration: the scene registry and every stage parameter (CPU defaults).
-# Validated against schemas/config.schema.yaml at start: a misspelt key is an error.
+# wrivinder configuration: where scenes are, and the stage parameters a user may want to change.
+# Every parameter and its default live in the stages' settings dataclasses (wrivinder/*/settings.py);
+# the values here are those defaults (tests/test_settings.py keeps them in step). Override them in
+# your own file (--configfile mine.yaml) or on the command line (--config seed=1). A misspelt key is
+# an error, checked against schemas/config.schema.yaml and the dataclasses at start.
 
 scenes_dir: data/scenes        # a scene not in the registry is looked for at <scenes_dir>/<name>
 synthetic_dir: data/synthetic  # where the synthetic_scene rule writes registry scenes with `synthetic:`
+scenes_file: scenes.yaml       # the scene registry (relative to the repository)
+paper_figures: reference/paper_table2.yaml  # the paper's Table 2, beside ours in the results table
 default_scene: synth_area_01  # what `make demo` runs: 200 photos walking round a block
 seed: 0
-
-synthetic_defaults:
-  n_images: 80
-  image_size: [1024, 768]
-  focal_35mm: 28.0
-  ground_texel_m: 0.05
-  tile_m: 160.0
-  tile_offset_frac: 0.2
-  supersample: 1
-  satellite_supersample: 2
 
 sfm:
   min_images: 3                # fewer photos than this is an input error
@@ -150,142 +145,3 @@ geolocate:
     agree_m: 30.0              # models agree when the photos linking them are placed this close (median)
     link_min_inliers: 100      # a pair verified across models links them with this many inliers
 
-scenes:
-  # ---- MC-Sat scenes of the paper's Table 2 (data not shipped; put it under scenes_dir) ----
-  APL_Front_Door:
-    {display_name: APL Front Door, dataset_type: Image Density, source: ULTRAA, satellite_source: NAIP, image_count: 100,
-     paper: {run_time_min: 228, world2model_m: 0.96, p67_m: 1.86, mean_m: 1.96, centroid_m: 0.86}}
-  APL_Back_Door:
-    {display_name: APL Back Door, dataset_type: Image Density, source: ULTRAA, satellite_source: NAIP, image_count: 100,
-     paper: {run_time_min: 296, world2model_m: 1.13, p67_m: 2.56, mean_m: 2.82, centroid_m: 0.76}}
-  MUTC_A09:
-    {display_name: MUTC A09, dataset_type: Reconstructed Area, source: ULTRAA, satellite_source: ESRI, image_count: 334,
-     paper: {run_time_min: 484, world2model_m: 3.36, p67_m: 18.33, mean_m: 18.86, centroid_m: 17.34}}
-  MUTC_A10:
-    {display_name: MUTC A10, dataset_type: Reconstructed Area, source: ULTRAA, satellite_source: ESRI, image_count: 271,
-     paper: {run_time_min: 522, world2model_m: 15.76, p67_m: 17.59, mean_m: 17.82, centroid_m: 16.96}}
-  siteSTR0001:
-    {display_name: siteSTR0001 (South America), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 2705, paper: {run_time_min: 1560, world2model_m: .nan, p67_m: 56.88, mean_m: 57.22, centroid_m: 43.82}}
-  siteSTR0003:
-    {display_name: siteSTR0003 (South America), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 2645, paper: {run_time_min: 2170, world2model_m: .nan, p67_m: 15.22, mean_m: 17.67, centroid_m: 11.56}}
-  siteSTR0007:
-    {display_name: siteSTR0007 (South America), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 2619, paper: {run_time_min: 1485, world2model_m: 16.59, p67_m: 32.96, mean_m: 33.12, centroid_m: 24.18}}
-  siteSTR0008:
-    {display_name: siteSTR0008 (South America), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 2652, paper: {run_time_min: 1805, world2model_m: .nan, p67_m: 73.58, mean_m: 86.44, centroid_m: 72.39}}
-  siteSTR0098:
-    {display_name: siteSTR0098 (Univ. Philippines), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 2805, paper: {run_time_min: 1950, world2model_m: .nan, p67_m: 16.55, mean_m: 18.32, centroid_m: 6.24}}
-  AMES_Hall:
-    {display_name: AMES Hall, dataset_type: Reconstructed Area, source: AMES, satellite_source: ESRI, image_count: 1605,
-     paper: {run_time_min: 1055, world2model_m: 3.52, p67_m: 56.84, mean_m: 59.17, centroid_m: 55.42}}
-  siteSTR0058:
-    {display_name: siteSTR0058 (US), dataset_type: Reconstructed Area, source: VisymScenes, satellite_source: ESRI,
-     image_count: 654, paper: {run_time_min: 885, world2model_m: 3.22, p67_m: 11.23, mean_m: 11.88, centroid_m: 10.55}}
-  siteSTR0059:
-    {display_name: siteSTR0059 (US), dataset_type: Image Density, source: VisymScenes, satellite_source: ESRI,
-     image_count: 85, paper: {run_time_min: 272, world2model_m: 0.86, p67_m: 32.55, mean_m: 32.13, centroid_m: 31.86}}
-  siteACC0003-finearts_Top_Right:
-    {display_name: siteACC0003-finearts_Top_Right, dataset_type: Image Density, source: ACC-NVS, satellite_source: ESRI,
-     image_count: 277, paper: {run_time_min: 425, world2model_m: 4.66, p67_m: 2.86, mean_m: 3.02, centroid_m: 2.16}}
-  siteACC0004-mill19_Right_Side:
-    {display_name: siteACC0004-mill19_Right_Side, dataset_type: Image Density, source: ACC-NVS, satellite_source: ESRI,
-     image_count: 732, paper: {run_time_min: 650, world2model_m: 1.16, p67_m: 62.53, mean_m: 64.86, centroid_m: 44.9}}
-  siteACC0153-rec-center_Front_Door:
-    {display_name: siteACC0153-rec-center_Front_Door, dataset_type: Image Density, source: ACC-NVS, satellite_source: ESRI,
-     image_count: 915, paper: {run_time_min: 745, world2model_m: 1.24, p67_m: 56.22, mean_m: 59.15, centroid_m: 51.33}}
-
-  # ---- synthetic MC-Sat-style scenes, rendered by the synthetic_scene rule ----
-  synth_density_01:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic ESRI-like (EPSG:3857)
-    synthetic: {kind: image_density, seed: 1, crs: "EPSG:3857", gsd_m: 0.3, grid_rotation_deg: 20.0, n_images: 80,
-                lat: 39.1615, lon: -76.8975, alt: 60.0}
-  synth_density_02:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: image_density, seed: 2, crs: UTM, gsd_m: 0.6, grid_rotation_deg: -35.0, n_images: 70,
-                lat: 39.0442, lon: -85.6311, alt: 230.0}
-  synth_density_03:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic ESRI-like (EPSG:3857)
-    synthetic: {kind: image_density, seed: 3, crs: "EPSG:3857", gsd_m: 0.45, grid_rotation_deg: 62.0, n_images: 100,
-                lat: -12.0464, lon: -77.0428, alt: 150.0}
-  synth_density_04:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: image_density, seed: 4, crs: UTM, gsd_m: 0.5, grid_rotation_deg: 5.0, n_images: 60,
-                lat: 30.2849, lon: -97.7341, alt: 160.0}
-  synth_density_05:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic ESRI-like (EPSG:3857)
-    synthetic: {kind: image_density, seed: 5, crs: "EPSG:3857", gsd_m: 0.3, grid_rotation_deg: -12.0, n_images: 64,
-                lat: 51.5246, lon: -0.1340, alt: 30.0}
-  synth_density_06:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: image_density, seed: 6, crs: UTM, gsd_m: 0.6, grid_rotation_deg: 48.0, n_images: 70,
-                lat: 39.7392, lon: -104.9903, alt: 1600.0}
-  synth_density_07:
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: image_density, seed: 8, crs: UTM, gsd_m: 0.4, grid_rotation_deg: -70.0, n_images: 60,
-                lat: -33.8688, lon: 151.2093, alt: 20.0}
-  synth_area_01:
-    dataset_type: Reconstructed Area
-    source: synthetic
-    satellite_source: synthetic ESRI-like (EPSG:3857)
-    synthetic: {kind: reconstructed_area, seed: 11, crs: "EPSG:3857", gsd_m: 0.3, grid_rotation_deg: 15.0, n_images: 200,
-                tile_m: 240.0, ground_texel_m: 0.06, lat: 39.0505, lon: -85.6280, alt: 235.0}
-  synth_area_02:
-    dataset_type: Reconstructed Area
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: reconstructed_area, seed: 12, crs: UTM, gsd_m: 0.6, grid_rotation_deg: -50.0, n_images: 160,
-                tile_m: 240.0, ground_texel_m: 0.06, lat: 40.4433, lon: -79.9436, alt: 280.0}
-  synth_area_03:
-    dataset_type: Reconstructed Area
-    source: synthetic
-    satellite_source: synthetic ESRI-like (EPSG:3857)
-    synthetic: {kind: reconstructed_area, seed: 13, crs: "EPSG:3857", gsd_m: 0.5, grid_rotation_deg: 40.0, n_images: 240,
-                tile_m: 260.0, ground_texel_m: 0.06, lat: 14.6538, lon: 121.0685, alt: 70.0}
-  synth_area_04:
-    dataset_type: Reconstructed Area
-    source: synthetic
-    satellite_source: synthetic NAIP-like (UTM)
-    synthetic: {kind: reconstructed_area, seed: 14, crs: UTM, gsd_m: 0.4, grid_rotation_deg: 75.0, n_images: 300,
-                tile_m: 260.0, ground_texel_m: 0.06, lat: 42.0267, lon: -93.6465, alt: 290.0}
-  synth_tiny:  # for the tests: few small photos, a small tile
-    dataset_type: Image Density
-    source: synthetic
-    satellite_source: synthetic (UTM)
-    synthetic: {kind: image_density, seed: 7, crs: UTM, gsd_m: 0.5, grid_rotation_deg: 30.0, n_images: 12,
-                image_size: [400, 300], arc_radii: [8.0], arc_spread_deg: 40.0, tile_m: 60.0, tile_offset_frac: 0.15,
-                lat: 47.3769, lon: 8.5417, alt: 410.0, satellite_supersample: 1}
-
-  # ---- real photos with EXIF GPS, no satellite tile (SfM and World2Model only) ----
-  V1:  # independent generator (validation): exact truth; not shipped, present beside a checkout with ../shared
-    {root: ../shared/data/validation/V1, display_name: V1 (validation), dataset_type: Image Density,
-     source: independent synthetic generator, satellite_source: "synthetic ESRI-like (EPSG:3857, 0.3 m)",
-     image_count: 70}
-  V2:
-    {root: ../shared/data/validation/V2, display_name: V2 (validation), dataset_type: Reconstructed Area,
-     source: independent synthetic generator, satellite_source: "synthetic NAIP-like (UTM 33N, 0.5 m)",
-     image_count: 150}
-  R1:  # real drone photos (about 50 m up) and a real orthophoto; camera_height_m in its scene.yaml
-    {root: ../shared/data/real/R1, display_name: "R1 (real, drone)", dataset_type: Image Density,
-     source: "public-domain DJI Mavic Air 2 photos, Chía, Colombia",
-     satellite_source: "orthophoto of the same flight (EPSG:32618, 0.3 m, RGBA)", image_count: 31}
-  lund:
-    {root: ../shared/data/lund, display_name: Lund street (OpenSfM sample), dataset_type: Street walk,
-     source: OpenSfM sample data, satellite_source: none, image_count: 29}

@@ -1,7 +1,7 @@
 """DTM benchmark: how often the placement search puts the zenith render within 3 m and 5
 degrees of where the ground truth says it lies, per backend and ablation.
 
-    .venv/bin/python benchmarks/dtm_benchmark.py synth_density_01 synth_density_02 ... [--variants ncc dtm]
+    .venv/bin/python -m benchmarks.dtm_benchmark synth_density_01 synth_density_02 ... [--variants ncc dtm]
 
 Needs each scene's zenith render and footprint (`snakemake --cores 2 results/<scene>/footprint.json`);
 the true placement comes from SfM cameras fitted to cameras_gt.csv (World2Model's similarity).
@@ -12,32 +12,24 @@ import argparse
 import dataclasses
 import datetime
 import json
-import sys
 import time
-from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import dtm_settings, dtm_settings_from  # noqa: E402
-from wrivinder.dtm.stage import locate  # noqa: E402
-from wrivinder.metric.footprint import sat_per_zenith_px  # noqa: E402
-from wrivinder.io import read_json  # noqa: E402
-from wrivinder.placement import placement_error  # noqa: E402
-from wrivinder.satellite import load_satellite  # noqa: E402
-from wrivinder.scene import load_ground_truth  # noqa: E402
-from wrivinder.splat.views import load_reconstruction  # noqa: E402
-from wrivinder.truth import true_placement  # noqa: E402
-from wrivinder.world2model import camera_centres  # noqa: E402
-from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
-from wrivinder.zenith.png import read_rgba_png  # noqa: E402
+from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from wrivinder.config import WorkflowSettings
+from wrivinder.dtm.settings import DtmSettings
+from wrivinder.dtm.stage import locate
+from wrivinder.io import read_json
+from wrivinder.metric.footprint import sat_per_zenith_px
+from wrivinder.placement import placement_error
+from wrivinder.satellite import load_satellite
+from wrivinder.scene import load_ground_truth
+from wrivinder.splat.views import load_reconstruction
+from wrivinder.truth import true_placement
+from wrivinder.world2model import camera_centres
+from wrivinder.zenith.frame import ZenithFrame
+from wrivinder.zenith.png import read_rgba_png
 
 CENTRE_OK_M, ROTATION_OK_DEG = 3.0, 5.0
 VARIANTS = {  # name -> overrides of config's dtm section
@@ -75,24 +67,24 @@ def rough_prior(truth, grid, gsd: float, radius_m: float, seed: int) -> dict:
     return {"lat": float(lat[0]), "lon": float(lon[0]), "radius_m": radius_m}
 
 
-def variant_settings(config: dict, overrides: dict, prior=None):
-    base = dtm_settings(config)
-    overrides = {k: v for k, v in overrides.items() if k != "prior_radius_m"}
+def variant_settings(base: DtmSettings, overrides: dict, prior=None) -> DtmSettings:
+    """config.yaml's dtm settings with a variant's overrides (``train`` merged into its own)."""
+    train = overrides.get("train", {})
+    overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()
+                 if k not in ("prior_radius_m", "train")}
     if prior is not None:
         overrides["prior"] = prior
-    merged = {**base, **{k: v for k, v in overrides.items() if k != "train"},
-              "train": {**base["train"], **overrides.get("train", {})}}
-    return dtm_settings_from(merged)
+    return dataclasses.replace(base, **overrides, train=dataclasses.replace(base.train, **train))
 
 
-def score_scene(config: dict, scene: str, variants) -> list[dict]:
-    results = REPO / "results" / scene
-    root = scene_dir(config, scene)
+def score_scene(s: WorkflowSettings, scene: str, variants) -> list[dict]:
+    results = run_dir(scene)
+    root = scene_dir(scene)
     frame = ZenithFrame.from_dict(read_json(results / "zenith.json")["zenith"])
     centres = camera_centres(load_reconstruction(results / "sparse"))
     sat = load_satellite(root / "satellite.tif")
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)), sat.grid,
-                           config["world2model"]["ransac_max_error_m"])
+                           s.world2model.ransac_max_error_m)
     rgba = read_rgba_png(results / "zenith.png")
     sat_per_zen = sat_per_zenith_px(read_json(results / "footprint.json"), (rgba.shape[1], rgba.shape[0]),
                                     results / "footprint.json")
@@ -100,15 +92,15 @@ def score_scene(config: dict, scene: str, variants) -> list[dict]:
     records = []
     for name in variants:
         radius = VARIANTS[name].get("prior_radius_m")
-        prior = rough_prior(truth, sat.grid, gsd, radius, config["seed"]) if radius else None
-        settings = variant_settings(config, VARIANTS[name], prior)
+        prior = rough_prior(truth, sat.grid, gsd, radius, s.seed) if radius else None
+        dtm = variant_settings(s.dtm, VARIANTS[name], prior)
         t0 = time.perf_counter()
-        _, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, settings)
+        _, peaks, info = locate(sat.rgb, sat.grid, rgba, sat_per_zen, gsd, dtm)
         seconds = time.perf_counter() - t0
         errors = [placement_error(p.placement, truth, gsd) for p in peaks]
         ok = [e["centre_error_m"] <= CENTRE_OK_M and e["rotation_error_deg"] <= ROTATION_OK_DEG for e in errors]
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "variant": name,
-                  "settings": dataclasses.asdict(settings), "truth": truth.as_dict(), "best": peaks[0].as_dict(),
+                  "settings": dataclasses.asdict(dtm), "truth": truth.as_dict(), "best": peaks[0].as_dict(),
                   **errors[0], "success": ok[0], "first_correct_peak": ok.index(True) if any(ok) else None,
                   "score": peaks[0].score, "second_score": peaks[1].score if len(peaks) > 1 else None,
                   "zenith_coverage": float((rgba[..., 3] > 127).mean()),
@@ -125,11 +117,11 @@ def main():
     parser.add_argument("scenes", nargs="+")
     parser.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS))
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    out = REPO / "benchmarks" / "results" / "dtm.jsonl"
+    s = settings()
+    out = RECORDS / "dtm.jsonl"
     out.parent.mkdir(parents=True, exist_ok=True)
     for scene in args.scenes:
-        for record in score_scene(config, scene, args.variants):
+        for record in score_scene(s, scene, args.variants):
             with out.open("a") as f:
                 f.write(json.dumps(record, default=float) + "\n")
 

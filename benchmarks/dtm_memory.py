@@ -2,8 +2,8 @@
 must be searched within 4 GB. The search reduces its score maps as it goes once their volume
 passes ``dtm.max_score_mb``; this measures the process's peak resident size around it.
 
-    .venv/bin/python benchmarks/dtm_memory.py [--tile-m 1000] [--gsd 0.3] [--rotations 36] [--scales 5]
-    .venv/bin/python benchmarks/dtm_memory.py --rotations 6 --scales 3 --max-score-mb 256   # reduced, 18 maps
+    .venv/bin/python -m benchmarks.dtm_memory [--tile-m 1000] [--gsd 0.3] [--rotations 36] [--scales 5]
+    .venv/bin/python -m benchmarks.dtm_memory --rotations 6 --scales 3 --max-score-mb 256   # reduced, 18 maps
 
 The tile and the render are synthetic textures (the figure is memory and time, not accuracy).
 Appends a record to benchmarks/results/dtm_memory.jsonl with the machine.
@@ -13,7 +13,6 @@ import argparse
 import datetime
 import json
 import resource
-import sys
 import time
 from pathlib import Path
 
@@ -22,15 +21,10 @@ import numpy as np
 from rasterio.crs import CRS
 from rasterio.transform import from_origin
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine  # noqa: E402
-
-from wrivinder.dtm.settings import DtmSettings  # noqa: E402
-from wrivinder.dtm.stage import locate  # noqa: E402
-from wrivinder.geodesy import GeoGrid  # noqa: E402
+from benchmarks.common import RECORDS, append_record, machine
+from wrivinder.dtm.settings import DtmSettings
+from wrivinder.dtm.stage import locate
+from wrivinder.geodesy import GeoGrid
 
 
 def texture(size: int, seed: int) -> np.ndarray:
@@ -52,7 +46,7 @@ def main():
     parser.add_argument("--scales", type=int, default=5)
     parser.add_argument("--max-score-mb", type=int, default=DtmSettings.max_score_mb,
                         help="lower it to force the reduced search on fewer maps (its memory does not grow with them)")
-    parser.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "dtm_memory.jsonl")
+    parser.add_argument("--out", type=Path, default=RECORDS / "dtm_memory.jsonl")
     args = parser.parse_args()
     n = int(round(args.tile_m / args.gsd))
     tile = texture(n, 0)
@@ -72,8 +66,7 @@ def main():
               "max_score_mb": args.max_score_mb, "reduced_search": bool(info.get("reduced_search")), "heatmap_stride_px": info["heatmap_stride_px"],
               "peak_rss_gib": peak_gib, "rss_before_search_gib": before, "seconds": seconds, "machine": machine()}
     print(json.dumps(record))
-    with args.out.open("a") as out:
-        out.write(json.dumps(record) + "\n")
+    append_record("dtm_memory.jsonl", record, args.out)
 
 
 if __name__ == "__main__":

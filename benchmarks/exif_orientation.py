@@ -1,7 +1,7 @@
 """Photos stored sideways with an EXIF orientation, with and without turning them upright
 before SfM (issue 15).
 
-    .venv/bin/python benchmarks/exif_orientation.py
+    .venv/bin/python -m benchmarks.exif_orientation
 
 Renders the 12-photo test scene (synth_tiny), stores every third photo as a phone stores a
 portrait shot (pixels turned 90 degrees, EXIF Orientation 6), and runs SfM twice: as the
@@ -24,17 +24,19 @@ import cv2
 import numpy as np
 import pandas as pd
 import pycolmap
-import yaml
 from PIL import Image
 
-from sfm_benchmark import REPO, machine  # same folder; puts the repository on sys.path
-from wrivinder.config import synthetic_settings
-from wrivinder.exif import TAG_ORIENTATION, TRANSPOSED_ORIENTATIONS, read_orientation, read_photo_info
+from benchmarks.common import append_record, machine, registry
+from wrivinder.exif import (
+    TAG_ORIENTATION,
+    TRANSPOSED_ORIENTATIONS,
+    read_orientation,
+    read_photo_info,
+)
 from wrivinder.sfm import features as sfm_features
 from wrivinder.sfm import reconstruct as sfm_reconstruct
 from wrivinder.sfm.settings import SfmSettings
 from wrivinder.synthetic.make_scene import make_scene
-from wrivinder.synthetic.settings import SyntheticSettings
 from wrivinder.world2model import camera_centres, world2model
 
 
@@ -71,10 +73,9 @@ def run(images: Path, out: Path, truth: pd.DataFrame, turn_upright: bool) -> dic
 
 
 def main():
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
     with tempfile.TemporaryDirectory() as tmp:
         scene = Path(tmp) / "synth_tiny"
-        make_scene(SyntheticSettings(**synthetic_settings(config, "synth_tiny")), scene)
+        make_scene(registry().synthetic_settings("synth_tiny"), scene)
         truth = pd.read_csv(scene / "cameras_gt.csv")
         upright = run(scene / "images", Path(tmp) / "upright0", truth, True)
         names = sorted(p.name for p in (scene / "images").iterdir())
@@ -85,8 +86,7 @@ def main():
                   "all_upright": upright,
                   "sideways_turned_upright": run(scene / "images", Path(tmp) / "turned", truth, True),
                   "sideways_as_stored": run(scene / "images", Path(tmp) / "stored", truth, False)}
-    with (REPO / "benchmarks" / "results" / "exif_orientation.jsonl").open("a") as fh:
-        fh.write(json.dumps(record) + "\n")
+    append_record("exif_orientation.jsonl", record)
     print(json.dumps(record, indent=1))
 
 

@@ -1,7 +1,7 @@
 """Fine alignment benchmark: the geolocate stage with fine alignment on vs off, started from
 seeded perturbations of the true placement.
 
-    .venv/bin/python benchmarks/fine_alignment_benchmark.py synth_density_01 synth_density_02 [--trials 24]
+    .venv/bin/python -m benchmarks.fine_alignment_benchmark synth_density_01 synth_density_02 [--trials 24]
 
 Needs each scene's zenith render, footprint, SfM model and splats (`snakemake --cores 2
 results/<scene>/footprint.json`) and the scene's satellite.tif + cameras_gt.csv; no dtm.json:
@@ -34,33 +34,29 @@ import dataclasses
 import datetime
 import json
 import logging
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG  # noqa: E402
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import geolocate_settings, geolocate_settings_from  # noqa: E402
-from wrivinder.geolocate.stage import run_geolocate  # noqa: E402
-from wrivinder.io import read_json, write_json  # noqa: E402
-from wrivinder.metrics import geolocation_errors, load_predictions, load_scene_ground_truth  # noqa: E402
-from wrivinder.placement import Placement, placement_error, wrap_degrees  # noqa: E402
-from wrivinder.satellite import load_satellite  # noqa: E402
-from wrivinder.scene import load_ground_truth  # noqa: E402
-from wrivinder.splat.views import load_reconstruction  # noqa: E402
-from wrivinder.truth import true_placement  # noqa: E402
-from wrivinder.world2model import camera_centres  # noqa: E402
-from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
+from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from benchmarks.dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG
+from wrivinder.config import WorkflowSettings
+from wrivinder.geolocate.stage import run_geolocate
+from wrivinder.io import read_json, write_json
+from wrivinder.metrics import (
+    geolocation_errors,
+    load_predictions,
+    load_scene_ground_truth,
+)
+from wrivinder.placement import Placement, placement_error, wrap_degrees
+from wrivinder.satellite import load_satellite
+from wrivinder.scene import load_ground_truth
+from wrivinder.splat.views import load_reconstruction
+from wrivinder.truth import true_placement
+from wrivinder.world2model import camera_centres
+from wrivinder.zenith.frame import ZenithFrame
 
 OFFSETS_M = (1.0, 2.0, 3.0)
 DIRECTIONS = 8  # compass directions, 45 degrees apart (0 = north, clockwise)
@@ -98,9 +94,9 @@ def camera_error(predicted_csv, gt) -> dict:
 class Scene:
     """A scene's inputs, the truth and a runner of the geolocate stage from any start placement."""
 
-    def __init__(self, config: dict, scene: str, tmp: Path):
-        self.results = REPO / "results" / scene
-        root = scene_dir(config, scene)
+    def __init__(self, ws: WorkflowSettings, scene: str, tmp: Path):
+        self.results = run_dir(scene)
+        root = scene_dir(scene)
         self.satellite = root / "satellite.tif"
         missing = [p for p in (self.results / "zenith.png", self.results / "zenith.json",
                                self.results / "footprint.json", self.results / "sparse",
@@ -112,7 +108,7 @@ class Scene:
         centres = camera_centres(load_reconstruction(self.results / "sparse"))
         sat = load_satellite(self.satellite)
         self.truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)),
-                                    sat.grid, config["world2model"]["ransac_max_error_m"])
+                                    sat.grid, ws.world2model.ransac_max_error_m)
         self.gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))  # as dtm_benchmark.py
         self.gt, _ = load_scene_ground_truth(root, root / "cameras_gt.csv")
         self.tmp = tmp
@@ -167,19 +163,18 @@ def summarise(trials: list[dict]) -> dict:
     return out
 
 
-def fine_on_and_off(config: dict, fine_overrides: dict | None = None):
+def fine_on_and_off(ws: WorkflowSettings, fine_overrides: dict | None = None):
     """config.yaml's geolocate settings (fine settings overridden by ``fine_overrides``), and
     the same with fine alignment off."""
-    base = geolocate_settings(config)
-    base["fine"].update(fine_overrides or {})
-    return (geolocate_settings_from(base),
-            geolocate_settings_from({**base, "fine": {**base["fine"], "backend": "none"}}))
+    base = ws.geolocate
+    on = dataclasses.replace(base, fine=dataclasses.replace(base.fine, **(fine_overrides or {})))
+    return on, dataclasses.replace(on, fine=dataclasses.replace(on.fine, backend="none"))
 
 
-def score_scene(config: dict, scene: str, trials: int, seed: int, fine_overrides: dict) -> dict:
-    on, off = fine_on_and_off(config, fine_overrides)
+def score_scene(ws: WorkflowSettings, scene: str, trials: int, seed: int, fine_overrides: dict) -> dict:
+    on, off = fine_on_and_off(ws, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
-        s = Scene(config, scene, Path(tmp))
+        s = Scene(ws, scene, Path(tmp))
         reference = s.trial(s.truth, on, off)
         print(f"{scene}: truth centre ({s.truth.centre_px[0]:.1f}, {s.truth.centre_px[1]:.1f}) px, rotation "
               f"{s.truth.rotation_deg:.2f} deg; from the truth: "
@@ -200,17 +195,17 @@ def score_scene(config: dict, scene: str, trials: int, seed: int, fine_overrides
             rows.append(row)
         truth = s.truth.as_dict()
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "trials": trials,
-            "seed": seed, "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --trials {trials} "
+            "seed": seed, "command": f"python -m benchmarks.fine_alignment_benchmark {scene} --trials {trials} "
                                      f"--seed {seed}{_options(fine_overrides)}",
             "settings": dataclasses.asdict(on.fine), "truth": truth, "summary": summarise(rows),
             "reference_from_truth": reference, "results": rows, "machine": machine()}
 
 
-def score_from_dtm(config: dict, scene: str, fine_overrides: dict) -> dict:
+def score_from_dtm(ws: WorkflowSettings, scene: str, fine_overrides: dict) -> dict:
     """One trial from the scene's own dtm.json placement (what the pipeline does)."""
-    on, off = fine_on_and_off(config, fine_overrides)
+    on, off = fine_on_and_off(ws, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
-        s = Scene(config, scene, Path(tmp))
+        s = Scene(ws, scene, Path(tmp))
         start = Placement.from_dict(read_json(s.results / "dtm.json")["best"])
         row = s.trial(start, on, off)
         truth = s.truth.as_dict()
@@ -221,7 +216,7 @@ def score_from_dtm(config: dict, scene: str, fine_overrides: dict) -> dict:
           f"{row['cameras_before']['p67_m']:.2f} | {row['cameras_after']['mean_m']:.2f} / "
           f"{row['cameras_after']['p67_m']:.2f} |", flush=True)
     return {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "start": "dtm.json",
-            "command": f"python benchmarks/fine_alignment_benchmark.py {scene} --from-dtm{_options(fine_overrides)}",
+            "command": f"python -m benchmarks.fine_alignment_benchmark {scene} --from-dtm{_options(fine_overrides)}",
             "settings": dataclasses.asdict(on.fine), "truth": truth, "result": row, "machine": machine()}
 
 
@@ -259,16 +254,16 @@ def main():
     args = parser.parse_args()
     fine_overrides = {k: v for k, v in (("backend", args.fine_backend), ("learned_weights", args.fine_weights)) if v}
     logging.basicConfig(level=logging.WARNING)
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    out = REPO / "benchmarks" / "results" / "fine_alignment.jsonl"
+    ws = settings()
+    out = RECORDS / "fine_alignment.jsonl"
     out.parent.mkdir(parents=True, exist_ok=True)
     if args.from_dtm:
         print("| scene | DTM placement error (centre / rotation / scale) | after fine alignment | accepted "
               "| camera mean / p67 (m), fine off | fine on |\n|---|---|---|---|---|---|")
     records = []
     for scene in args.scenes:
-        record = (score_from_dtm(config, scene, fine_overrides) if args.from_dtm
-                  else score_scene(config, scene, args.trials, args.seed, fine_overrides))
+        record = (score_from_dtm(ws, scene, fine_overrides) if args.from_dtm
+                  else score_scene(ws, scene, args.trials, args.seed, fine_overrides))
         with out.open("a") as f:
             f.write(json.dumps(record, default=float) + "\n")
         records.append(record)

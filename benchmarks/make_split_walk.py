@@ -3,7 +3,7 @@
 Used to measure the geolocation of several SfM models on data we did not render (V2 with two
 opposite sides of its block left out keeps two corners that share no ground):
 
-    python benchmarks/make_split_walk.py ../shared/data/validation/V2 /tmp/scenes/V2split 20-56 95-131
+    python -m benchmarks.make_split_walk ../shared/data/validation/V2 /tmp/scenes/V2split 20-56 95-131
     snakemake --cores 2 --config scenes_dir=/tmp/scenes -- results/V2split/metrics.json
 
 Photos are numbered in name order from 0; ``a-b`` leaves out a..b inclusive. The source scene

@@ -2,7 +2,7 @@
 Issue 12's calibration had only two wrong placements (V2 at wrong camera heights); a tile
 that does not show the photos' ground is the other way a user gets one.
 
-    .venv/bin/python benchmarks/off_tile.py synth_density_03=results/synth_density_03 [...] [--tile OTHER.tif]
+    .venv/bin/python -m benchmarks.off_tile synth_density_03=results/synth_density_03 [...] [--tile OTHER.tif]
 
 For each finished run, one of two tiles that cannot hold the right answer:
 - without ``--tile``, the run's own tile with the ground it shows cut away: the render's true
@@ -21,21 +21,19 @@ writes) to benchmarks/results/verdict_calibration.jsonl.
 """
 
 import argparse
+import dataclasses
 import datetime
 import json
 import tempfile
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import rasterio
-import yaml
 from rasterio.windows import Window
 
-from results_table import git_commit  # same folder
-from sfm_benchmark import REPO, machine, scene_dir
-from wrivinder.config import dtm_settings, dtm_settings_from, geolocate_settings, geolocate_settings_from
+from benchmarks.common import append_record, git_commit, machine, scene_dir, settings
+from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.stage import run_dtm
 from wrivinder.errors import InputError, StageError
 from wrivinder.geolocate.stage import run_geolocate
@@ -70,17 +68,17 @@ def write_strip(tile: Path, window: Window, out: Path) -> None:
             dst.write(src.read(window=window))
 
 
-def cut_tile(config: dict, run: Path, root: Path, truth_table, margin_m: float, work: Path) -> dict:
+def cut_tile(ws: WorkflowSettings, run: Path, root: Path, truth_table, margin_m: float, work: Path) -> dict:
     """The run's own tile less the ground it shows: {"tile", "record"} or {"skipped", "record"}."""
     tile = root / "satellite.tif"
     grid = read_tile_grid(tile)
     frame = ZenithFrame.from_dict(read_json(run / "zenith.json")["zenith"])
     truth = true_placement(frame, camera_centres(load_reconstruction(run / "sparse")), truth_table, grid,
-                           config["world2model"]["ransac_max_error_m"])
+                           ws.world2model.ransac_max_error_m)
     outline, margin_px = truth.outline(), margin_m / float(np.mean(grid.ground_sampling_distance_m()))
     box = (*(outline.min(axis=0) - margin_px), *(outline.max(axis=0) + margin_px))
     footprint = read_json(run / "footprint.json")
-    need_px = max(footprint["W_px"], footprint["H_px"]) * max(config["dtm"]["scales"])
+    need_px = max(footprint["W_px"], footprint["H_px"]) * max(ws.dtm.scales)
     record = {"tile_px": [grid.width, grid.height], "cut_box_px": [round(float(v)) for v in box],
               "render_need_px": round(need_px)}
     window = strip_beside(box, grid.width, grid.height, need_px)
@@ -97,12 +95,12 @@ def other_tile(run: Path, tile: Path, work: Path) -> dict:
     return {"tile": tile, "footprint": work / "footprint.json", "record": {"tile": str(tile)}}
 
 
-def off_tile_run(config: dict, scene: str, run: Path, margin_m: float, tile: Path | None, work: Path,
+def off_tile_run(ws: WorkflowSettings, scene: str, run: Path, margin_m: float, tile: Path | None, work: Path,
                  reuse_dtm: bool = False) -> dict:
-    root = scene_dir(config, scene)
+    root = scene_dir(scene)
     truth_table = load_ground_truth(root / "cameras_gt.csv", [p.name for p in (root / "images").iterdir()])
     if tile is None:
-        name, chosen = f"{scene}_off_tile", cut_tile(config, run, root, truth_table, margin_m, work)
+        name, chosen = f"{scene}_off_tile", cut_tile(ws, run, root, truth_table, margin_m, work)
     else:
         name, chosen = f"{scene}_on_{tile.parent.name}", other_tile(run, tile, work)
     record = {"scene": name, "model": 0, **chosen["record"]}
@@ -113,12 +111,12 @@ def off_tile_run(config: dict, scene: str, run: Path, margin_m: float, tile: Pat
     try:
         if not (reuse_dtm and (work / "dtm.json").is_file()):
             run_dtm(renders, chosen["footprint"], chosen["tile"], work / "dtm_heatmap.npy", work / "dtm_heatmap.png",
-                    work / "dtm.json", dtm_settings_from({**dtm_settings(config), "threads": 2}))
+                    work / "dtm.json", dataclasses.replace(ws.dtm, threads=2))
     except (InputError, StageError) as err:  # the stages' refusal (a render larger than the tile): no answer given
         return {**record, "verdict": "refused", "refusal": str(err), "seconds": round(time.perf_counter() - t0)}
     report = run_geolocate(work / "dtm.json", renders, run / "zenith.json", chosen["footprint"], run / "sparse",
                            run / "splat.ply", chosen["tile"], work / "cameras_model.csv", work / "geolocate.json",
-                           geolocate_settings_from(geolocate_settings(config)))
+                           ws.geolocate)
     errors = geolocation_errors(load_predictions(work / "cameras_model.csv"), truth_table)
     check = report["placement_check"]
     return {**record, "cameras": errors["evaluated"], "mean_m": errors["mean_m"], "verdict": report["verdict"],
@@ -137,19 +135,17 @@ def main():
     parser.add_argument("--reuse-dtm", action="store_true",
                         help="judge again from the dtm.json kept under --keep (a new verdict, the same search)")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    ws = settings()
     stamp = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "commit": git_commit(),
              "machine": machine()}
-    out = REPO / "benchmarks" / "results" / "verdict_calibration.jsonl"
     for scene, folder in (run.split("=", 1) for run in args.runs):
         with tempfile.TemporaryDirectory() as tmp:
             work = args.keep / f"{scene}_{args.tile.parent.name if args.tile else 'cut'}" if args.keep else Path(tmp)
             work.mkdir(parents=True, exist_ok=True)
-            record = off_tile_run(config, scene, Path(folder), args.margin_m, args.tile, work, args.reuse_dtm)
+            record = off_tile_run(ws, scene, Path(folder), args.margin_m, args.tile, work, args.reuse_dtm)
         print(json.dumps(record), flush=True)
         if "skipped" not in record:
-            with out.open("a") as fh:
-                fh.write(json.dumps({**stamp, **record}) + "\n")
+            append_record("verdict_calibration.jsonl", {**stamp, **record})
 
 
 if __name__ == "__main__":

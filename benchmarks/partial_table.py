@@ -1,6 +1,6 @@
 """The results table for the scenes a session ran, where the whole nightly table is out of reach.
 
-    .venv/bin/python benchmarks/partial_table.py R1=results/R1 [V1=results/V1 ...] --note "..."
+    .venv/bin/python -m benchmarks.partial_table R1=results/R1 [V1=results/V1 ...] --note "..."
 
 Builds Table 2's columns (wrivinder.results_table, as the results_table rule does) from each
 named run folder's metrics.json and writes benchmarks/results/table_partial.md, headed by the
@@ -12,11 +12,7 @@ import datetime
 import tempfile
 from pathlib import Path
 
-import yaml
-
-from results_table import git_commit  # same folder
-from sfm_benchmark import REPO, machine
-from wrivinder import config as wcfg
+from benchmarks.common import RECORDS, git_commit, machine, registry
 from wrivinder.results_table import registry_entry_for_params, run_results_table
 
 
@@ -25,9 +21,9 @@ def main():
     parser.add_argument("runs", nargs="+", help="scene=run folder (holding metrics.json)")
     parser.add_argument("--note", default="")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
     runs = dict(run.split("=", 1) for run in args.runs)
-    entries = {scene: registry_entry_for_params(wcfg.scene_entry(config, scene)) for scene in runs}
+    scenes = registry()
+    entries = {scene: registry_entry_for_params(scenes.table_entry(scene)) for scene in runs}
     with tempfile.TemporaryDirectory() as tmp:
         run_results_table([Path(folder) / "metrics.json" for folder in runs.values()], entries,
                           Path(tmp) / "t.csv", Path(tmp) / "t.md", Path(tmp) / "t.tex")
@@ -36,7 +32,8 @@ def main():
     header = (f"<!-- made by benchmarks/partial_table.py from each scene's metrics.json -->\n"
               f"{datetime.date.today().isoformat()}, commit {git_commit()}, {m['cpu']} ({m['cores']} cores, "
               f"{m['memory_gib']} GiB). Scenes: {', '.join(runs)}. {args.note}\n\n")
-    (REPO / "benchmarks" / "results" / "table_partial.md").write_text(header + body)
+    RECORDS.mkdir(parents=True, exist_ok=True)
+    (RECORDS / "table_partial.md").write_text(header + body)
     print(header + body)
 
 

@@ -3,8 +3,8 @@ zenith.png, the orthorectified mosaic zenith_ortho.png) and each NCC channel, th
 the true placement, the best wrong peak more than 5 m from it, and their ratio (> 1: the
 truth wins the search).
 
-    .venv/bin/python benchmarks/placement_sources.py V1 V2 --scenes-dir ../shared/data/validation
-    .venv/bin/python benchmarks/placement_sources.py synth_density_01 synth_tiny
+    .venv/bin/python -m benchmarks.placement_sources V1 V2 --scenes-dir ../shared/data/validation
+    .venv/bin/python -m benchmarks.placement_sources synth_density_01 synth_tiny
 
 Needs each scene's results up to footprint.json and zenith_ortho.png
 (`snakemake --cores 2 results/<scene>/footprint.json results/<scene>/zenith_ortho.png`).
@@ -14,32 +14,24 @@ Appends one record per (scene, source, channel) to benchmarks/results/placement_
 import argparse
 import datetime
 import json
-import sys
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import dtm_settings, dtm_settings_from  # noqa: E402
-from wrivinder.dtm.images import resample_tile  # noqa: E402
-from wrivinder.dtm.ncc import MODES, ncc_score_maps  # noqa: E402
-from wrivinder.io import read_json  # noqa: E402
-from wrivinder.metric.footprint import sat_per_zenith_px  # noqa: E402
-from wrivinder.satellite import load_satellite  # noqa: E402
-from wrivinder.scene import load_ground_truth  # noqa: E402
-from wrivinder.splat.views import load_reconstruction  # noqa: E402
-from wrivinder.truth import true_placement  # noqa: E402
-from wrivinder.world2model import camera_centres  # noqa: E402
-from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
-from wrivinder.zenith.png import read_rgba_png  # noqa: E402
+from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from wrivinder.config import WorkflowSettings
+from wrivinder.dtm.images import resample_tile
+from wrivinder.dtm.ncc import MODES, ncc_score_maps
+from wrivinder.io import read_json
+from wrivinder.metric.footprint import sat_per_zenith_px
+from wrivinder.satellite import load_satellite
+from wrivinder.scene import load_ground_truth
+from wrivinder.splat.views import load_reconstruction
+from wrivinder.truth import true_placement
+from wrivinder.world2model import camera_centres
+from wrivinder.zenith.frame import ZenithFrame
+from wrivinder.zenith.png import read_rgba_png
 
 SOURCES = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
 WRONG_BEYOND_M = 5.0
@@ -65,17 +57,17 @@ def score_source(tile, rgba, truth, base, work_per_sat, work_gsd, settings, back
             "seconds": time.perf_counter() - t0}
 
 
-def score_scene(config: dict, scene: str, root: Path, backends) -> list[dict]:
-    results = REPO / "results" / scene
+def score_scene(ws: WorkflowSettings, scene: str, root: Path, backends) -> list[dict]:
+    results = run_dir(scene)
     frame = ZenithFrame.from_dict(read_json(results / "zenith.json")["zenith"])
     centres = camera_centres(load_reconstruction(results / "sparse"))
     sat = load_satellite(root / "satellite.tif")
     photos = [p.name for p in (root / "images").iterdir()]
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", photos), sat.grid,
-                           config["world2model"]["ransac_max_error_m"])
-    settings = dtm_settings_from(dtm_settings(config))
+                           ws.world2model.ransac_max_error_m)
+    dtm = ws.dtm
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
-    work_per_sat = gsd / settings.work_gsd_m
+    work_per_sat = gsd / dtm.work_gsd_m
     tile = resample_tile(sat.rgb, work_per_sat)
     footprint = read_json(results / "footprint.json")
     records = []
@@ -83,7 +75,7 @@ def score_scene(config: dict, scene: str, root: Path, backends) -> list[dict]:
         rgba = read_rgba_png(results / name)
         base = sat_per_zenith_px(footprint, (rgba.shape[1], rgba.shape[0]), results / "footprint.json") * work_per_sat
         for backend in backends:
-            r = score_source(tile, rgba, truth, base, work_per_sat, settings.work_gsd_m, settings, backend)
+            r = score_source(tile, rgba, truth, base, work_per_sat, dtm.work_gsd_m, dtm, backend)
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,
                       "source": source, "channel": backend, "coverage": float((rgba[..., 3] > 127).mean()),
                       "footprint_scale_vs_truth": base / work_per_sat / truth.scale, **r, "machine": machine()}
@@ -100,13 +92,14 @@ def main():
     parser.add_argument("--scenes-dir", type=Path, help="where scenes outside the registry live")
     parser.add_argument("--channels", nargs="+", default=["ncc", "ncc_intensity", "ncc_gradient", "ncc_auto"],
                         choices=list(MODES))
-    parser.add_argument("--out", type=Path, default=REPO / "benchmarks" / "results" / "placement_sources.jsonl")
+    parser.add_argument("--out", type=Path, default=RECORDS / "placement_sources.jsonl")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    ws = settings()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
     with args.out.open("a") as out:
         for scene in args.scenes:
-            root = args.scenes_dir / scene if args.scenes_dir else scene_dir(config, scene)
-            for record in score_scene(config, scene, root, args.channels):
+            root = args.scenes_dir / scene if args.scenes_dir else scene_dir(scene)
+            for record in score_scene(ws, scene, root, args.channels):
                 out.write(json.dumps(record) + "\n")
 
 

@@ -1,24 +1,19 @@
 """Rasterizer speed on the CPU: forward + backward of N Gaussians at WxH, median over runs.
 
-    .venv/bin/python benchmarks/rasterizer_speed.py            # the issue's case: 50k at 320x240, and scaling
+    .venv/bin/python -m benchmarks.rasterizer_speed            # the issue's case: 50k at 320x240, and scaling
 Appends records (with the machine) to benchmarks/results/rasterizer_speed.jsonl.
 """
 
 import argparse
 import datetime
 import json
-import os
-import platform
-import sys
 import time
-from pathlib import Path
 
 import numba
 import torch
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-from wrivinder.splat.rasterize import Camera, rasterize  # noqa: E402
+from benchmarks.common import append_record, machine
+from wrivinder.splat.rasterize import Camera, rasterize
 
 
 def scene(n, width, height, seed=0):
@@ -61,18 +56,14 @@ def main():
     if not args.quick:
         cases += [(10_000, 320, 240), (100_000, 320, 240), (200_000, 320, 240), (50_000, 640, 480),
                   (50_000, 160, 120)]
-    cpu = next((l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines()
-                if l.startswith("model name")), platform.processor())
-    out = REPO / "benchmarks" / "results" / "rasterizer_speed.jsonl"
-    out.parent.mkdir(parents=True, exist_ok=True)
+    m = machine()
     for n, w, h in cases:
         rec = time_case(n, w, h, args.repeats)
-        rec.update(date=datetime.datetime.now().isoformat(timespec="seconds"), cpu=cpu, cores=os.cpu_count(),
+        rec.update(date=datetime.datetime.now().isoformat(timespec="seconds"), cpu=m["cpu"], cores=m["cores"],
                    numba_threads=numba.get_num_threads(), torch_threads=torch.get_num_threads(),
-                   command="python benchmarks/rasterizer_speed.py")
+                   command="python -m benchmarks.rasterizer_speed")
         print(json.dumps(rec))
-        with out.open("a") as fh:
-            fh.write(json.dumps(rec) + "\n")
+        append_record("rasterizer_speed.jsonl", rec)
 
 
 if __name__ == "__main__":

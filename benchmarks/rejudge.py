@@ -2,7 +2,7 @@
 the candidates their geolocate stage refined: a change to the verdict is measured on every
 run at hand without rerunning the search or the fine alignment.
 
-    .venv/bin/python benchmarks/rejudge.py synth_density_03=results/synth_density_03 [name=folder ...]
+    .venv/bin/python -m benchmarks.rejudge synth_density_03=results/synth_density_03 [name=folder ...]
 
 A folder holds geolocate.json and dtm.json (a run's results/<scene>, or a folder kept by
 off_tile.py --keep). Each candidate is taken with the placement and objective it reached, so
@@ -13,11 +13,9 @@ new verdict and confidence, the evidence and the doubts. Writes nothing.
 import argparse
 from pathlib import Path
 
-import yaml
-
-from sfm_benchmark import REPO  # same folder; puts the repository on sys.path
-from wrivinder.config import geolocate_settings, geolocate_settings_from
+from benchmarks.common import settings
 from wrivinder.geolocate.fine import FineResult
+from wrivinder.geolocate.settings import VerdictSettings
 from wrivinder.geolocate.verify import Candidate, judge, scale_evidence
 from wrivinder.io import read_json
 from wrivinder.placement import Placement
@@ -35,12 +33,11 @@ def recorded_candidates(check: dict) -> list[Candidate]:
     return sorted(out, key=lambda c: c.objective, reverse=True)
 
 
-def rejudge(folder: Path, config: dict) -> dict:
+def rejudge(folder: Path, verdict_settings: VerdictSettings) -> dict:
     report, dtm = read_json(folder / "geolocate.json"), read_json(folder / "dtm.json")
-    settings = geolocate_settings_from(geolocate_settings(config)).verdict
-    scale_range, disputed = scale_evidence(dtm, settings.scale_dispute_ratio)
+    scale_range, disputed = scale_evidence(dtm, verdict_settings.scale_dispute_ratio)
     _, verdict = judge(recorded_candidates(report["placement_check"]), float(report["satellite_gsd_m"]), scale_range,
-                       settings, disputed)
+                       verdict_settings, disputed)
     return {"old": (report["verdict"], report["confidence"]), "new": (verdict["verdict"], verdict["confidence"]),
             "evidence": verdict["evidence"], "doubts": verdict["doubts"]}
 
@@ -49,9 +46,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", help="name=folder (holding geolocate.json and dtm.json)")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    verdict_settings = settings().geolocate.verdict
     for name, folder in (run.split("=", 1) for run in args.runs):
-        r = rejudge(Path(folder), config)
+        r = rejudge(Path(folder), verdict_settings)
         e = r["evidence"]
         leads = " ".join(f"{k} {v:.3f}" for k, v in e.get("leads", {}).items())
         print(f"{name:28s} was {r['old'][0]} {r['old'][1]:.2f} -> {r['new'][0]} {r['new'][1]:.2f}  leads {leads}  "

@@ -1,7 +1,7 @@
 """Nightly results table: every scene with data through the workflow, then the table recorded.
 
-    .venv/bin/python benchmarks/results_table.py                      # snakemake --cores 2 results/table.md
-    .venv/bin/python benchmarks/results_table.py --cores 4 -- --profile profiles/slurm
+    .venv/bin/python -m benchmarks.results_table                      # snakemake --cores 2 results/table.md
+    .venv/bin/python -m benchmarks.results_table --cores 4 -- --profile profiles/slurm
 
 Runs `snakemake --cores N results/table.md` from the repository root (the workflow's cache
 applies: only what changed reruns; arguments after `--` go to snakemake), then copies
@@ -18,17 +18,10 @@ import sys
 
 import pandas as pd
 
-from sfm_benchmark import REPO, machine  # same folder; puts the repository on sys.path
+from benchmarks.common import RECORDS, REPO, git_commit, machine
 
 RESULTS = REPO / "results"
-OUT = REPO / "benchmarks" / "results"
-
-
-def git_commit() -> str:
-    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True, text=True)
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO, capture_output=True,
-                           text=True).stdout.strip()
-    return (done.stdout.strip() or "unknown") + ("+dirty" if dirty else "")
+OUT = RECORDS
 
 
 def main():

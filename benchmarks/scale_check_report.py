@@ -2,7 +2,7 @@
 the searched band of scales and outside it, their ratio (the verdict disputes the footprint's
 scale at geolocate.verdict.scale_dispute_ratio, 1.1) and the check's seconds.
 
-    .venv/bin/python benchmarks/scale_check_report.py V1=results/V1 V2_height_1.1m=/tmp/h11/results/V2
+    .venv/bin/python -m benchmarks.scale_check_report V1=results/V1 V2_height_1.1m=/tmp/h11/results/V2
 
 Reads each run folder's dtm.json (written with the check on). Prints a markdown table and
 appends one record per (run, render) to benchmarks/results/scale_check.jsonl.
@@ -13,8 +13,7 @@ import datetime
 import json
 from pathlib import Path
 
-from results_table import git_commit  # same folder
-from sfm_benchmark import REPO, machine
+from benchmarks.common import append_record, git_commit, machine
 
 
 def rows_of(run: str, folder: Path) -> list[dict]:
@@ -51,9 +50,8 @@ def main():
               f"{r['seconds']:.0f} |")
     stamp = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "commit": git_commit(),
              "machine": machine()}
-    with (REPO / "benchmarks" / "results" / "scale_check.jsonl").open("a") as fh:
-        for r in rows:
-            fh.write(json.dumps({**stamp, **r}) + "\n")
+    for r in rows:
+        append_record("scale_check.jsonl", {**stamp, **r})
 
 
 if __name__ == "__main__":

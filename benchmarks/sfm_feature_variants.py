@@ -1,6 +1,6 @@
 """Why photos drop out of SfM: verified neighbours per photo under feature/matching variants.
 
-    .venv/bin/python benchmarks/sfm_feature_variants.py V2 \
+    .venv/bin/python -m benchmarks.sfm_feature_variants V2 \
         --variant '{}' --variant '{"sift": {"estimate_affine_shape": true}}'
 
 The pairs matched are the photos truly within --radius metres of each other (ground truth
@@ -15,25 +15,17 @@ import argparse
 import datetime
 import json
 import sqlite3
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
 import pycolmap
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.exif import read_photo_info  # noqa: E402
-from wrivinder.geodesy import LocalFrame  # noqa: E402
-from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
+from benchmarks.common import append_record, machine, scene_dir
+from wrivinder.exif import read_photo_info
+from wrivinder.geodesy import LocalFrame
+from wrivinder.ground_truth import scene_ground_truth
 
 CALIBRATED, PLANAR_OR_PANORAMIC = 2, 6  # COLMAP TwoViewGeometry configurations
 
@@ -109,20 +101,17 @@ def main():
     parser.add_argument("--radius", type=float, default=15.0)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    root = scene_dir(config, args.scene)
+    root = scene_dir(args.scene)
     gt, _ = scene_ground_truth(root)
     names = sorted(gt["image"])
     pairs = true_neighbour_pairs(gt, args.radius)
-    out = REPO / "benchmarks" / "results" / "sfm_feature_variants.jsonl"
     for text in args.variant or ["{}"]:
         variant = json.loads(text)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": args.scene,
                   "machine": machine(), "variant": variant, "radius_m": args.radius, "pairs": len(pairs),
-                  "command": f"python benchmarks/sfm_feature_variants.py {args.scene} --variant '{text}'",
+                  "command": f"python -m benchmarks.sfm_feature_variants {args.scene} --variant '{text}'",
                   **run_variant(root / "images", names, pairs, variant, args.threads)}
-        with out.open("a") as fh:
-            fh.write(json.dumps(record) + "\n")
+        append_record("sfm_feature_variants.jsonl", record)
         print(json.dumps(record), flush=True)
 
 

@@ -1,6 +1,6 @@
 """Could the photos the mapper left out be posed against its model? A measurement.
 
-    .venv/bin/python benchmarks/sfm_left_out_poses.py V2 V1 [--work /tmp/sfm_work]
+    .venv/bin/python -m benchmarks.sfm_left_out_poses V2 V1 [--work /tmp/sfm_work]
 
 For each photo outside the largest model: its raw (unverified) matches to every registered
 photo, lifted to the 3-D points those photos observe, pooled into one 2-D-3-D set (each
@@ -13,25 +13,15 @@ SfM database (`<work>/<scene>`) and reuses it when there.
 
 import argparse
 import datetime
-import json
-import sys
 import tempfile
 from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
 import pycolmap
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import sfm_settings  # noqa: E402
-from wrivinder.sfm.reconstruct import reconstruct  # noqa: E402
-from wrivinder.sfm.settings import SfmSettings  # noqa: E402
+from benchmarks.common import append_record, machine, scene_dir
+from benchmarks.common import settings as workflow_settings
+from wrivinder.sfm.reconstruct import reconstruct
 
 MAX_ERROR_PX = 8.0
 
@@ -92,14 +82,13 @@ def main():
     parser.add_argument("scenes", nargs="+")
     parser.add_argument("--work", type=Path, help="keep (and reuse) each scene's SfM database here")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    settings = SfmSettings(**sfm_settings(config))
+    settings = workflow_settings().sfm
     for scene in args.scenes:
         with tempfile.TemporaryDirectory() as tmp:
             work = (args.work / scene) if args.work else Path(tmp)
             if not (work / "models").is_dir():
                 work.mkdir(parents=True, exist_ok=True)
-                reconstruct(scene_dir(config, scene) / "images", work, settings)
+                reconstruct(scene_dir(scene) / "images", work, settings)
             models = sorted((pycolmap.Reconstruction(p) for p in (work / "models").iterdir()),
                             key=lambda m: -m.num_reg_images())
             rows = left_out_poses(work / "database.db", models[0])
@@ -108,8 +97,7 @@ def main():
                   "largest_model": models[0].num_reg_images(), "left_out": len(rows),
                   "posed_at_mapper_bar": len(posed), "mapper_bar": settings.abs_pose_min_num_inliers,
                   "max_error_px": MAX_ERROR_PX, "photos": rows}
-        with (REPO / "benchmarks/results/sfm_left_out_poses.jsonl").open("a") as out:
-            out.write(json.dumps(record) + "\n")
+        append_record("sfm_left_out_poses.jsonl", record)
         best = max((r["pose_inliers"] or 0 for r in rows), default=0)
         print(f"{scene}: {len(rows)} left out of a {models[0].num_reg_images()}-photo model; pooled 2-D-3-D "
               f"{min((r['pooled_2d3d'] for r in rows), default=0)}-{max((r['pooled_2d3d'] for r in rows), default=0)}, "

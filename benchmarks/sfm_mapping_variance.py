@@ -1,6 +1,6 @@
 """SfM mapping variance: how often a pair selection gives a straight model.
 
-    .venv/bin/python benchmarks/sfm_mapping_variance.py synth_area_02 --runs 4 \
+    .venv/bin/python -m benchmarks.sfm_mapping_variance synth_area_02 --runs 4 \
         --set exhaustive_max_images=0 --set sequential_overlap=8
 
 Multi-threaded incremental mapping is not reproducible, so one SfM run says little about a
@@ -12,32 +12,26 @@ record to benchmarks/results/sfm_variance.jsonl with the machine.
 """
 
 import argparse
+import dataclasses
 import datetime
 import json
 import shutil
-import sys
 import tempfile
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pycolmap
 import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import sfm_settings  # noqa: E402
-from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
-from wrivinder.scene import check_images  # noqa: E402
-from wrivinder.sfm.features import extract  # noqa: E402
-from wrivinder.sfm.matching import match_scene  # noqa: E402
-from wrivinder.sfm.reconstruct import map_models  # noqa: E402
-from wrivinder.sfm.settings import SfmSettings  # noqa: E402
-from wrivinder.world2model import camera_centres, world2model  # noqa: E402
+from benchmarks.common import RECORDS, machine, scene_dir
+from benchmarks.common import settings as workflow_settings
+from wrivinder.ground_truth import scene_ground_truth
+from wrivinder.scene import check_images
+from wrivinder.sfm.features import extract
+from wrivinder.sfm.matching import match_scene
+from wrivinder.sfm.reconstruct import map_models
+from wrivinder.sfm.settings import SfmSettings
+from wrivinder.world2model import camera_centres, world2model
 
 
 def parse_overrides(items) -> dict:
@@ -65,10 +59,9 @@ def main():
     parser.add_argument("--set", action="append", metavar="KEY=VALUE", help="an sfm setting to override")
     parser.add_argument("--work", default="/tmp/wrivinder_sfm_variance", help="scratch folder (features cached)")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
     overrides = parse_overrides(args.set)
-    settings = SfmSettings(**{**sfm_settings(config), **overrides})
-    root = scene_dir(config, args.scene)
+    settings = dataclasses.replace(workflow_settings().sfm, **overrides)
+    root = scene_dir(args.scene)
     images = root / "images"
     names = check_images(images, settings.min_images)
     truth, source = scene_ground_truth(root)
@@ -86,19 +79,20 @@ def main():
             out = tmp / f"run{seed}"
             out.mkdir()
             pycolmap.set_random_seed(seed)
-            models = map_models(database, images, out, SfmSettings(**{**vars(settings), "seed": seed}))
+            models = map_models(database, images, out, dataclasses.replace(settings, seed=seed))
             best = max(models.values(), key=lambda m: m.num_reg_images())
             w = world2model(camera_centres(best), truth, len(names), 5.0)
             runs.append({"seed": seed, "registered": best.num_reg_images(), "world2model_p67_m": w.p67_m,
                          "inliers": w.inliers, "mean_reprojection_error_px": best.compute_mean_reprojection_error()})
             print(f"{args.scene} {matching.method} ({matching.pairs} pairs) seed {seed}: "
                   f"{best.num_reg_images()}/{len(names)} registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers", flush=True)
-    command = f"python benchmarks/sfm_mapping_variance.py {args.scene} --runs {args.runs}" + "".join(
+    command = f"python -m benchmarks.sfm_mapping_variance {args.scene} --runs {args.runs}" + "".join(
         f" --set {item}" for item in args.set or [])
     record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": args.scene, "command": command,
               "overrides": overrides, "pair_selection": matching.method, "pairs": matching.pairs, "ground_truth": source,
               "runs": runs, "machine": machine()}
-    out = REPO / "benchmarks" / "results" / "sfm_variance.jsonl"
+    out = RECORDS / "sfm_variance.jsonl"
+    out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("a") as f:
         f.write(json.dumps(record, default=float) + "\n")
 

@@ -1,6 +1,6 @@
 """Our SfM against plain pycolmap defaults on the same photos, in the same run.
 
-    .venv/bin/python benchmarks/sfm_vs_defaults.py V2 lund V1 [--only ours|defaults]
+    .venv/bin/python -m benchmarks.sfm_vs_defaults V2 lund V1 [--only ours|defaults]
 
 Plain defaults: SIFT as pycolmap ships it, exhaustive matching, the incremental mapper with
 its default options. Ours: `wrivinder.sfm.reconstruct` with config.yaml's sfm settings.
@@ -10,30 +10,22 @@ to benchmarks/results/sfm_vs_defaults.jsonl with the machine.
 """
 
 import argparse
+import dataclasses
 import datetime
 import json
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401
 import numpy as np
 import pycolmap
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-
-from wrivinder.config import sfm_settings  # noqa: E402
-from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
-from wrivinder.scene import check_images  # noqa: E402
-from wrivinder.sfm.reconstruct import reconstruct  # noqa: E402
-from wrivinder.sfm.settings import SfmSettings  # noqa: E402
-from wrivinder.world2model import camera_centres, world2model  # noqa: E402
+from benchmarks.common import append_record, machine, scene_dir
+from benchmarks.common import settings as workflow_settings
+from wrivinder.ground_truth import scene_ground_truth
+from wrivinder.scene import check_images
+from wrivinder.sfm.reconstruct import reconstruct
+from wrivinder.world2model import camera_centres, world2model
 
 
 def plain_defaults(images_dir: Path, work: Path, threads: int) -> tuple[list, dict]:
@@ -85,11 +77,10 @@ def main():
     parser.add_argument("--only", choices=["ours", "defaults"])
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    settings = SfmSettings(**{**sfm_settings(config), "threads": args.threads})
-    out = REPO / "benchmarks" / "results" / "sfm_vs_defaults.jsonl"
+    ws = workflow_settings()
+    settings = dataclasses.replace(ws.sfm, threads=args.threads)
     for scene in args.scenes:
-        root = scene_dir(config, scene)
+        root = scene_dir(scene)
         gt, gt_source = scene_ground_truth(root)
         images_given = len(check_images(root / "images", settings.min_images))
         for side in ("ours", "defaults"):
@@ -105,14 +96,13 @@ def main():
                     models, seconds = plain_defaults(root / "images", Path(work), args.threads)
                     pairs = {"pair_selection": "exhaustive"}
             scored = score_models(models, gt, images_given, settings.min_images,
-                                  config["world2model"]["ransac_max_error_m"], config["seed"])
+                                  ws.world2model.ransac_max_error_m, ws.seed)
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "side": side,
-                      "machine": machine(), "command": f"python benchmarks/sfm_vs_defaults.py {scene} --only {side}",
+                      "machine": machine(), "command": f"python -m benchmarks.sfm_vs_defaults {scene} --only {side}",
                       "images_given": images_given, "ground_truth": gt_source,
                       "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
                       "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values())}
-            with out.open("a") as fh:
-                fh.write(json.dumps(record) + "\n")
+            append_record("sfm_vs_defaults.jsonl", record)
             print(json.dumps(record), flush=True)
 
 

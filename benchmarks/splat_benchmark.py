@@ -1,7 +1,7 @@
 """Splat benchmark: held-out PSNR/SSIM, training time and peak memory, and a top-down
 (orthographic) render of the trained splats beside the satellite crop of the same place.
 
-    .venv/bin/python benchmarks/splat_benchmark.py synth_density_01
+    .venv/bin/python -m benchmarks.splat_benchmark synth_density_01
 
 Runs `snakemake --cores 2 results/<scene>/splat.json`. The top-down view needs the true
 vertical, taken here from the ground truth (SfM centres -> cameras_gt.csv similarity); the
@@ -14,37 +14,31 @@ import datetime
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import cv2
 import numpy as np
 import pycolmap
 import torch
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-from wrivinder.geodesy import LocalFrame  # noqa: E402
-from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
-from wrivinder.io import read_json  # noqa: E402
-from wrivinder.satellite import load_satellite  # noqa: E402
-from wrivinder.splat.ply import read_ply  # noqa: E402
-from wrivinder.splat.rasterize import Camera, rasterize  # noqa: E402
-from wrivinder.splat.sh import sh_to_rgb  # noqa: E402
-from wrivinder.world2model import camera_centres, world2model  # noqa: E402
+from benchmarks.common import RECORDS, REPO, append_record, machine, run_dir, scene_dir
+from wrivinder.geodesy import LocalFrame
+from wrivinder.ground_truth import scene_ground_truth
+from wrivinder.io import read_json
+from wrivinder.satellite import load_satellite
+from wrivinder.splat.ply import read_ply
+from wrivinder.splat.rasterize import Camera, rasterize
+from wrivinder.splat.sh import sh_to_rgb
+from wrivinder.world2model import camera_centres, world2model
 
 
-def zenith_vs_satellite(scene, config, gsd_m, out_png, half_m=25.0):
-    root = scene_dir(config, scene)
-    rec = pycolmap.Reconstruction(REPO / "results" / scene / "sparse")
+def zenith_vs_satellite(scene, gsd_m, out_png, half_m=25.0):
+    root = scene_dir(scene)
+    rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
     gt, _ = scene_ground_truth(root)
     w2m = world2model(camera_centres(rec), gt, len(gt), 1.0)
     frame = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
     sim = w2m.similarity  # local metric = s R model + t
-    cloud = read_ply(REPO / "results" / scene / "splat.ply")
+    cloud = read_ply(run_dir(scene) / "splat.ply")
     means = torch.tensor(cloud.means)
     # the camera looks straight down in the local frame: x east, y south (image rows), z down
     cam_from_local = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])
@@ -79,22 +73,20 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenes", nargs="+")
     args = parser.parse_args()
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
-    out = REPO / "benchmarks" / "results"
+    out = RECORDS
     out.mkdir(parents=True, exist_ok=True)
     for scene in args.scenes:
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", f"results/{scene}/splat.json"], cwd=REPO,
                        check=True)
-        report = read_json(REPO / "results" / scene / "splat.json")
+        report = read_json(run_dir(scene) / "splat.json")
         png = out / f"{scene}_zenith_vs_satellite.png"
-        coverage = zenith_vs_satellite(scene, config, 0.1, png)
+        coverage = zenith_vs_satellite(scene, 0.1, png)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),
-                  "command": f"python benchmarks/splat_benchmark.py {scene}",
+                  "command": f"python -m benchmarks.splat_benchmark {scene}",
                   **{k: report[k] for k in ("iterations", "gaussians", "initial_gaussians", "train", "held_out",
                                             "resolution", "seconds", "peak_memory_mib")},
                   "zenith_preview": png.name, "zenith_coverage": coverage}
-        with (out / "splat.jsonl").open("a") as fh:
-            fh.write(json.dumps(record) + "\n")
+        append_record("splat.jsonl", record)
         print(json.dumps(record, indent=1))
 
 

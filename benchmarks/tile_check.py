@@ -1,7 +1,7 @@
 """How long and how much memory the scene check of a large tile takes (issue 15: a 20000 x
 20000 px tile took 3.1 GB and 10 s, because the whole raster was read for its CRS).
 
-    .venv/bin/python benchmarks/tile_check.py [--size 20000]
+    .venv/bin/python -m benchmarks.tile_check [--size 20000]
 
 Writes tiled, compressed GeoTIFFs of that size (random 256 px blocks, so they are not all
 zeros), RGB and RGBA (an alpha band, as orthophotos have), then measures each in fresh
@@ -23,7 +23,7 @@ import rasterio
 from rasterio.transform import from_origin
 from rasterio.windows import Window
 
-from sfm_benchmark import REPO, machine  # same folder; puts the repository on sys.path
+from benchmarks.common import REPO, append_record, machine
 
 MEASURE = """
 import resource, sys, time
@@ -70,8 +70,7 @@ def main():
                             "scene_check": measure("inspect_satellite", path),
                             "full_read": measure("load_satellite", path)}
             path.unlink()
-    with (REPO / "benchmarks" / "results" / "tile_check.jsonl").open("a") as fh:
-        fh.write(json.dumps(record) + "\n")
+    append_record("tile_check.jsonl", record)
     print(json.dumps(record, indent=1))
 
 

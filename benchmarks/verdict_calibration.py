@@ -1,6 +1,6 @@
 """How well the verdict tells right placements from wrong ones, over the runs a session made.
 
-    .venv/bin/python benchmarks/verdict_calibration.py synth_density_04=results/synth_density_04 V1=results/V1 ...
+    .venv/bin/python -m benchmarks.verdict_calibration synth_density_04=results/synth_density_04 V1=results/V1 ...
 
 Reads each run folder's metrics.json. Every geolocated SfM model is one placement (its own
 verdict, its cameras' mean error against the truth). Issue 12's bar: every placement more
@@ -14,8 +14,7 @@ import datetime
 import json
 from pathlib import Path
 
-from results_table import git_commit  # same folder
-from sfm_benchmark import REPO, machine
+from benchmarks.common import append_record, git_commit, machine
 
 WRONG_M, RIGHT_M = 10.0, 3.0
 
@@ -52,10 +51,8 @@ def main():
           f"placed within {RIGHT_M:g} m and not flagged: {s['right_placed']} / {s['right']}")
     stamp = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "commit": git_commit(),
              "machine": machine()}
-    out = REPO / "benchmarks" / "results" / "verdict_calibration.jsonl"
-    with out.open("a") as fh:
-        for r in rows:
-            fh.write(json.dumps({**stamp, **r}) + "\n")
+    for r in rows:
+        append_record("verdict_calibration.jsonl", {**stamp, **r})
 
 
 if __name__ == "__main__":

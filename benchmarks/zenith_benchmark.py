@@ -1,6 +1,6 @@
 """Vertical, scale and footprint against the truth, per scene with an SfM model.
 
-    .venv/bin/python benchmarks/zenith_benchmark.py synth_density_01 synth_area_01 lund
+    .venv/bin/python -m benchmarks.zenith_benchmark synth_density_01 synth_area_01 lund
 
 Needs results/<scene>/sparse (run the sfm rule first). The vertical and the camera-height
 scale come from the SfM model alone, as the zenith stage computes them; the truth is the
@@ -11,26 +11,27 @@ Appends to benchmarks/results/zenith.jsonl.
 import datetime
 import json
 import sys
-from pathlib import Path
 
 import cv2
 import numpy as np
 import pycolmap
-import yaml
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(REPO / "benchmarks"))
-
-from sfm_benchmark import machine, scene_dir  # noqa: E402
-from wrivinder.ground_truth import scene_ground_truth  # noqa: E402
-from wrivinder.metric.scale import camera_height_prior, scale_from_camera_heights  # noqa: E402
-from wrivinder.satellite import load_satellite  # noqa: E402
-from wrivinder.zenith.frame import ZenithFrame  # noqa: E402
-from wrivinder.splat.views import camera_poses, sparse_points  # noqa: E402
-from wrivinder.world2model import camera_centres, world2model  # noqa: E402
-from wrivinder.geodesy import LocalFrame  # noqa: E402
-from wrivinder.zenith.vertical import camera_up_prior, find_vertical  # noqa: E402
+from benchmarks.common import (
+    RECORDS,
+    append_record,
+    machine,
+    run_dir,
+    scene_dir,
+    settings,
+)
+from wrivinder.geodesy import LocalFrame
+from wrivinder.ground_truth import scene_ground_truth
+from wrivinder.metric.scale import camera_height_prior, scale_from_camera_heights
+from wrivinder.satellite import load_satellite
+from wrivinder.splat.views import camera_poses, sparse_points
+from wrivinder.world2model import camera_centres, world2model
+from wrivinder.zenith.frame import ZenithFrame
+from wrivinder.zenith.vertical import camera_up_prior, find_vertical
 
 
 def angle_deg(a, b):
@@ -45,39 +46,40 @@ def truth_spread(gt) -> float:
 
 def side_by_side(scene, root, gt, truth) -> str:
     """zenith.png beside the satellite resampled onto the same pixels through the true similarity."""
-    zenith = json.loads((REPO / "results" / scene / "zenith.json").read_text())
+    zenith = json.loads((run_dir(scene) / "zenith.json").read_text())
     frame = ZenithFrame.from_dict(zenith["zenith"])
     rows, cols = np.mgrid[0:frame.height, 0:frame.width] + 0.5
     model = frame.pixel_to_model(np.c_[cols.ravel(), rows.ravel()])
     local = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
     lat, lon, _ = local.to_wgs84(truth.apply(model))
     crop = load_satellite(root / "satellite.tif").sample(lon, lat).reshape(rows.shape + (3,))
-    rgba = cv2.cvtColor(cv2.imread(str(REPO / "results" / scene / "zenith.png"), cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
+    rgba = cv2.cvtColor(cv2.imread(str(run_dir(scene) / "zenith.png"), cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
     a = rgba[..., 3:] / 255.0
     render = (rgba[..., :3] * a + 255 * (1 - a)).astype(np.uint8)
     picture = np.concatenate([render, np.full((frame.height, 4, 3), 255, np.uint8), crop], 1)
     name = f"{scene}_zenith_png_vs_satellite.png"
     big = cv2.resize(picture, None, fx=3, fy=3, interpolation=cv2.INTER_NEAREST)
-    cv2.imwrite(str(REPO / "benchmarks" / "results" / name), cv2.cvtColor(big, cv2.COLOR_RGB2BGR))
+    RECORDS.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(RECORDS / name), cv2.cvtColor(big, cv2.COLOR_RGB2BGR))
     return name
 
 
 def main():
-    config = yaml.safe_load((REPO / "config.yaml").read_text())
+    s = settings()
     for scene in sys.argv[1:]:
-        root = scene_dir(config, scene)
-        rec = pycolmap.Reconstruction(REPO / "results" / scene / "sparse")
+        root = scene_dir(scene)
+        rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
         gt, gt_source = scene_ground_truth(root)
-        truth = world2model(camera_centres(rec), gt, len(gt), config["world2model"]["ransac_max_error_m"]).similarity
+        truth = world2model(camera_centres(rec), gt, len(gt), s.world2model.ransac_max_error_m).similarity
         true_up = truth.rotation.T @ np.array([0.0, 0.0, 1.0])
         xyz, _ = sparse_points(rec)
         R, centres = camera_poses(rec)
-        v = find_vertical(xyz, centres, R, np.random.default_rng(config["seed"]))
-        height_m, height_source = camera_height_prior(config["metric"]["camera_height_m"],
-                                                      REPO / "results" / scene / "scene.json")
-        scale = scale_from_camera_heights(v.camera_heights, height_m, config["metric"]["height_tolerance"])
+        v = find_vertical(xyz, centres, R, np.random.default_rng(s.seed))
+        height_m, height_source = camera_height_prior(s.metric.camera_height_m,
+                                                      run_dir(scene) / "scene.json")
+        scale = scale_from_camera_heights(v.camera_heights, height_m, s.metric.height_tolerance)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),
-                  "command": f"python benchmarks/zenith_benchmark.py {scene}", "truth": gt_source,
+                  "command": f"python -m benchmarks.zenith_benchmark {scene}", "truth": gt_source,
                   "vertical_method": v.method, "vertical_error_deg": angle_deg(v.up, true_up),
                   "candidate_errors_deg": {k: angle_deg(c, true_up) for k, c in v.candidates.items()},
                   "conditioning": v.conditioning,
@@ -88,15 +90,14 @@ def main():
                   "scale_est_m_per_unit": scale.metres_per_unit, "scale_true_m_per_unit": truth.scale,
                   "scale_error": scale.metres_per_unit / truth.scale - 1, "scale_spread": scale.spread,
                   "camera_height_m": height_m, "camera_height_source": height_source}
-        footprint = REPO / "results" / scene / "footprint.json"
+        footprint = run_dir(scene) / "footprint.json"
         if footprint.is_file():
             fp = json.loads(footprint.read_text())
             record["footprint_W_m"] = fp["W_m"]
             record["footprint_W_m_true"] = fp["W_m"] / fp["scale"]["metres_per_unit"] * truth.scale
             if (root / "satellite.tif").is_file():
                 record["picture"] = side_by_side(scene, root, gt, truth)
-        with (REPO / "benchmarks" / "results" / "zenith.jsonl").open("a") as fh:
-            fh.write(json.dumps(record) + "\n")
+        append_record("zenith.jsonl", record)
         print(json.dumps({k: record[k] for k in ("scene", "vertical_method", "vertical_error_deg",
                                                  "candidate_errors_deg", "scale_error",
                                                  "angle_to_camera_up_prior_deg", "truth_planarity")}))

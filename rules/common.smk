@@ -6,6 +6,7 @@ from snakemake.exceptions import WorkflowError
 from wrivinder import config as wcfg
 from wrivinder.errors import InputError
 from wrivinder.scene import list_images
+from wrivinder.typed_settings import as_params
 
 
 # {scene} is a scene, or one of its SfM models beside the largest: results/<scene>/models/<k>/
@@ -19,7 +20,7 @@ wildcard_constraints:
     scene=f"{SCENE}(/models/[0-9]+)?",
 
 
-SYNTHETIC_SCENES = wcfg.synthetic_scene_names(config)
+SYNTHETIC_SCENES = REGISTRY.synthetic_names()
 
 
 def scene_of(run):
@@ -30,7 +31,7 @@ def scene_of(run):
 def scene_root(run):
     """The scene's folder; a scene with no data on disk stops the DAG build here."""
     try:
-        return wcfg.require_scene_on_disk(config, scene_of(run), registry_base=Path(workflow.basedir))
+        return REGISTRY.require_on_disk(scene_of(run))
     except InputError as err:
         raise WorkflowError(str(err)) from None
 

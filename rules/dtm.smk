@@ -13,7 +13,7 @@ rule dtm:
                        subcategory="{scene}", labels={"scene": "{scene}", "figure": "DTM heatmap"}),
         report="results/{scene}/dtm.json",
     params:
-        settings=wcfg.dtm_settings(config),
+        settings=as_params(SETTINGS.dtm),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2

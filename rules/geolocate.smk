@@ -18,7 +18,7 @@ rule geolocate:
         report="results/{scene}/geolocate.json",
         zenith_geo="results/{scene}/zenith_geo.tif",
     params:
-        settings=wcfg.geolocate_settings(config),
+        settings=as_params(SETTINGS.geolocate, without=("merge",)),
     conda:
         "../envs/wrivinder.yaml"
     threads: 1
@@ -68,7 +68,7 @@ rule merge_models:
     wildcard_constraints:
         scene=SCENE,
     params:
-        settings=wcfg.merge_settings(config),
+        settings=as_params(SETTINGS.geolocate.merge),
     conda:
         "../envs/wrivinder.yaml"
     resources:

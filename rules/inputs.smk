@@ -16,15 +16,15 @@ def optional_satellite(wildcards):
 # The learned backends' extra inputs exist only when config selects them (with local
 # weights): otherwise these are empty and the default rules' inputs are as they always were.
 def segmentation_photos(wildcards):
-    return scene_photos(wildcards) if wcfg.segmentation_needs_photos(config) else []
+    return scene_photos(wildcards) if wcfg.segmentation_needs_photos(SETTINGS) else []
 
 
 def mono_depth_sparse(wildcards):
-    return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(config) else []
+    return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(SETTINGS) else []
 
 
 def mono_depth_photos(wildcards):
-    return scene_photos(wildcards) if wcfg.mono_depth_enabled(config) else []
+    return scene_photos(wildcards) if wcfg.mono_depth_enabled(SETTINGS) else []
 
 
 def metrics_inputs(wildcards):

@@ -12,8 +12,7 @@ rule metrics:
     params:
         root=lambda w: str(scene_root(w.scene)),
         benchmarks=lambda w: f"results/{w.scene}/benchmarks",
-        max_error_m=config["world2model"]["ransac_max_error_m"],
-        seed=config["seed"],
+        settings=as_params(SETTINGS.world2model),
     conda:
         "../envs/wrivinder.yaml"
     resources:
@@ -50,9 +49,9 @@ rule overlay:
         "../workflow_scripts/overlay.py"
 
 
-TABLE_SCENES = wcfg.scenes_with_data(config, registry_base=Path(workflow.basedir))
+TABLE_SCENES = REGISTRY.with_data()
 SATELLITE_SCENES = [s for s in TABLE_SCENES if s in SYNTHETIC_SCENES
-                    or (wcfg.scene_root(config, s, Path(workflow.basedir)) / "satellite.tif").exists()]
+                    or (REGISTRY.root(s) / "satellite.tif").exists()]
 
 
 rule results_table:
@@ -65,7 +64,7 @@ rule results_table:
                   labels={"table": "markdown"}),
         tex="results/table.tex",
     params:
-        entries={s: registry_entry_for_params(wcfg.scene_entry(config, s)) for s in TABLE_SCENES},
+        entries={s: registry_entry_for_params(REGISTRY.table_entry(s)) for s in TABLE_SCENES},
     conda:
         "../envs/wrivinder.yaml"
     resources:

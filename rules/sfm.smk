@@ -14,7 +14,7 @@ checkpoint sfm:
         scene=SCENE,
     params:
         images_dir=scene_images,
-        settings=wcfg.sfm_settings(config),
+        settings=as_params(SETTINGS.sfm),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2

@@ -10,7 +10,7 @@ rule splat:
         report="results/{scene}/splat.json",
     params:
         images_dir=scene_images,
-        settings=wcfg.splat_settings(config),
+        settings=as_params(SETTINGS.splat),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2

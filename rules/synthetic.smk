@@ -12,7 +12,7 @@ rule synthetic_scene:
     wildcard_constraints:
         scene="|".join(SYNTHETIC_SCENES) or "(?!)",
     params:
-        settings=lambda w: wcfg.synthetic_settings(config, w.scene),
+        settings=lambda w: as_params(REGISTRY.synthetic_settings(w.scene)),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2

@@ -1,4 +1,4 @@
-# Vertical, ground and the top-down view; then its metric scale and satellite footprint.
+# Vertical, ground and the top-down views: the splats' (zenith.png) and the photos' own ground (zenith_ortho.png).
 
 
 rule ortho:
@@ -14,7 +14,7 @@ rule ortho:
         report="results/{scene}/zenith_ortho.json",
     params:
         images_dir=scene_images,
-        settings=wcfg.ortho_settings(config),
+        settings=as_params(SETTINGS.ortho),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2
@@ -42,7 +42,7 @@ rule zenith:
         report="results/{scene}/zenith.json",
     params:
         images_dir=scene_images,
-        settings=wcfg.zenith_settings(config),
+        settings=as_params(SETTINGS.zenith),
     conda:
         "../envs/wrivinder.yaml"
     threads: 2
@@ -56,28 +56,3 @@ rule zenith:
     script:
         "../workflow_scripts/zenith.py"
 
-
-rule metric:
-    input:
-        zenith="results/{scene}/zenith.json",
-        scene=lambda w: f"results/{scene_of(w.scene)}/scene.json",
-        zenith_png="results/{scene}/zenith.png",
-        satellite=optional_satellite,
-        sparse=mono_depth_sparse,
-        images=mono_depth_photos,
-    output:
-        "results/{scene}/footprint.json",
-    params:
-        images_dir=scene_images,
-        settings=wcfg.metric_settings(config),
-    conda:
-        "../envs/wrivinder.yaml"
-    resources:
-        mem_mb=2000,
-        runtime=5,
-    log:
-        stage_log("metric"),
-    benchmark:
-        stage_benchmark("metric")
-    script:
-        "../workflow_scripts/metric.py"

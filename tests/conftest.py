@@ -1,40 +1,50 @@
-"""Shared fixtures: the tiny synthetic scene of config.yaml, made once per test session."""
+"""Shared fixtures: config.yaml, its settings and scene registry, and the registry's tiny synthetic
+scene, made once per test session."""
 
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap anywhere in the session)
 import pytest
-import yaml
+
+from wrivinder.config import WorkflowSettings, read_config, workflow_settings
+from wrivinder.registry import SceneRegistry
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session")
 def config() -> dict:
-    return yaml.safe_load((REPO / "config.yaml").read_text())
+    return read_config(REPO / "config.yaml")
 
 
 @pytest.fixture(scope="session")
-def tiny_scene(tmp_path_factory, config) -> Path:
-    from wrivinder.config import synthetic_settings
+def settings(config) -> WorkflowSettings:
+    return workflow_settings(config)
+
+
+@pytest.fixture(scope="session")
+def registry(config) -> SceneRegistry:
+    return SceneRegistry.from_config(config, REPO)
+
+
+@pytest.fixture(scope="session")
+def tiny_scene(tmp_path_factory, registry) -> Path:
     from wrivinder.synthetic.make_scene import make_scene
-    from wrivinder.synthetic.settings import SyntheticSettings
 
     root = tmp_path_factory.mktemp("scenes") / "synth_tiny"
-    make_scene(SyntheticSettings(**synthetic_settings(config, "synth_tiny")), root)
+    make_scene(registry.synthetic_settings("synth_tiny"), root)
     return root
 
 
 @pytest.fixture(scope="session")
-def tiny_sfm(tmp_path_factory, tiny_scene, config):
-    from wrivinder.config import sfm_settings
+def tiny_sfm(tmp_path_factory, tiny_scene, settings):
+    from dataclasses import replace
+
     from wrivinder.sfm.reconstruct import run_sfm
-    from wrivinder.sfm.settings import SfmSettings
 
     out = tmp_path_factory.mktemp("results")
     # one thread: pycolmap's multi-threaded mapping is not bit-reproducible, and the tiny
     # scene's vertical then wanders by tenths of a degree around the 1-degree test bound
-    settings = SfmSettings(**{**sfm_settings(config), "threads": 1})
+    settings = replace(settings.sfm, threads=1)
     report = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", settings)
     return out, report
 

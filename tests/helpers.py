@@ -1,6 +1,5 @@
 """Small builders shared by several test files."""
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pycolmap
 

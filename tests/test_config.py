@@ -1,42 +1,85 @@
+"""The settings test: the stages' dataclasses, config.yaml and the schema say the same thing.
+
+The dataclasses are the one definition of each parameter and its default. config.yaml lists
+the values a user may want to change, at those defaults; the schema types every field."""
+
+from dataclasses import fields, is_dataclass
 from pathlib import Path
 
 import pytest
+import yaml
 
-from wrivinder.config import (SceneNotFound, require_scene_on_disk, scene_root, sfm_settings, synthetic_scene_names,
-                              synthetic_settings)
-from wrivinder.sfm.settings import SfmSettings
-from wrivinder.synthetic.settings import SyntheticSettings
+from wrivinder.config import WORKFLOW_KEYS, WorkflowSettings, mono_depth_enabled, workflow_settings
+from wrivinder.typed_settings import SettingsError, as_params, build, configurable, default_of
 
-
-def test_registry_lists_the_fifteen_mc_sat_scenes_with_paper_figures(config):
-    mc_sat = {k: v for k, v in config["scenes"].items() if "paper" in v}
-    assert len(mc_sat) == 15
-    assert mc_sat["APL_Front_Door"]["paper"] == {"run_time_min": 228, "world2model_m": 0.96, "p67_m": 1.86,
-                                                 "mean_m": 1.96, "centroid_m": 0.86}
-    assert {v["dataset_type"] for v in mc_sat.values()} == {"Image Density", "Reconstructed Area"}
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((REPO / "schemas/config.schema.yaml").read_text())
 
 
-def test_synthetic_scenes_of_both_kinds_and_crs(config):
-    names = synthetic_scene_names(config)
-    kinds = {synthetic_settings(config, n)["kind"] for n in names}
-    crs = {synthetic_settings(config, n)["crs"] for n in names}
-    assert kinds == {"image_density", "reconstructed_area"} and {"UTM", "EPSG:3857"} <= crs
-    tiny = SyntheticSettings(**synthetic_settings(config, "synth_tiny"))
-    assert tiny.image_size == (400, 300) and tiny.ground_texel_m == config["synthetic_defaults"]["ground_texel_m"]
-    assert SfmSettings(**sfm_settings(config)).seed == config["seed"]
+def _schema_gaps(cls, schema: dict, where: str) -> list[str]:
+    """Fields without a schema entry and schema entries without a field, by dotted path."""
+    props = schema.get("properties", {})
+    own = configurable(cls)
+    gaps = [f"{where}.{name}: no schema entry" for name in own if name not in props]
+    gaps += [f"{where}.{name}: in the schema, no such setting" for name in props if name not in own]
+    for name, f in own.items():
+        default = default_of(f)
+        if is_dataclass(default) and name in props:
+            gaps += _schema_gaps(type(default), props[name], f"{where}.{name}")
+    return gaps
 
 
-def test_scene_resolution_order(config, tmp_path):
-    assert scene_root(config, "lund", Path("/repo")) == Path("/repo/../shared/data/lund")
-    assert scene_root(config, "synth_tiny") == Path("data/synthetic/synth_tiny")
-    assert scene_root({**config, "scenes_dir": str(tmp_path)}, "my_site") == tmp_path / "my_site"
+def test_every_setting_has_a_schema_entry_and_every_entry_a_setting():
+    stages = {k: v for k, v in SCHEMA["properties"].items() if k not in WORKFLOW_KEYS}
+    assert _schema_gaps(WorkflowSettings, {"properties": stages}, "config") == []
+    assert set(WORKFLOW_KEYS) <= set(SCHEMA["properties"])
 
 
-def test_missing_mc_sat_scene_says_where_and_what(config, tmp_path):
-    with pytest.raises(SceneNotFound) as err:
-        require_scene_on_disk({**config, "scenes_dir": str(tmp_path)}, "APL_Front_Door")
-    text = str(err.value)
-    assert str(tmp_path / "APL_Front_Door") in text and "images/" in text and "satellite.tif" in text
-    assert "ULTRAA" in text and "scenes_dir" in text
-    (tmp_path / "APL_Front_Door" / "images").mkdir(parents=True)
-    assert require_scene_on_disk({**config, "scenes_dir": str(tmp_path)}, "APL_Front_Door") == tmp_path / "APL_Front_Door"
+def _disagreements(node, given: dict, where: str) -> list[str]:
+    out = []
+    for name, value in given.items():
+        default = getattr(node, name)
+        if is_dataclass(default):
+            out += _disagreements(default, value, f"{where}.{name}")
+        elif (tuple(value) if isinstance(value, list) else value) != default:
+            out.append(f"{where}.{name}: config.yaml {value!r}, default {default!r}")
+    return out
+
+
+def test_config_yaml_holds_the_defaults(config):
+    sections = {k: v for k, v in config.items() if k not in WORKFLOW_KEYS}
+    assert _disagreements(WorkflowSettings(), sections, "config") == []
+
+
+def test_an_unknown_key_is_an_error_naming_its_path(config):
+    with pytest.raises(SettingsError, match=r"config\.dtm\.train\.stpes"):
+        workflow_settings({**config, "dtm": {"train": {"stpes": 3}}})
+    with pytest.raises(SettingsError, match=r"config\.dtm\.seed"):  # the workflow's seed is every stage's
+        workflow_settings({**config, "dtm": {"seed": 3}})
+
+
+def test_inherited_settings_take_the_values_they_name(config):
+    settings = workflow_settings({**config, "seed": 7, "metric": {"camera_height_m": 1.5},
+                                  "geolocate": {"verdict": {"min_confidence": 0.4}}})
+    assert {s.seed for s in (settings.sfm, settings.splat, settings.zenith, settings.metric, settings.dtm,
+                             settings.geolocate, settings.world2model)} == {7}
+    assert settings.zenith.camera_height_m == 1.5 and settings.geolocate.merge.min_confidence == 0.4
+
+
+def test_a_rule_s_params_rebuild_the_same_settings_without_runtime_fields(settings):
+    for section in fields(settings):
+        stage = getattr(settings, section.name)
+        if not is_dataclass(stage):
+            continue
+        params = as_params(stage)
+        assert "threads" not in params
+        assert build(type(stage), params, section.name) == stage
+
+
+def test_lists_become_tuples_and_mono_depth_needs_its_weights(config):
+    settings = workflow_settings({**config, "dtm": {"scales": [1.0, 1.1]},
+                                  "zenith": {"segmentation": {"ground_classes": ["road"]}}})
+    assert settings.dtm.scales == (1.0, 1.1) and settings.zenith.segmentation.ground_classes == ("road",)
+    with pytest.raises(ValueError, match="metric.depth_weights"):
+        workflow_settings({**config, "metric": {"backend": "mono_depth"}})
+    assert mono_depth_enabled(workflow_settings({**config, "metric": {"backend": "mono_depth", "depth_weights": "/w"}}))

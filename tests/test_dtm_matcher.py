@@ -14,7 +14,7 @@ ROTATIONS = np.arange(12) * 30.0
 
 def _settings(steps=0, weights=None):
     return DtmSettings(backend="dtm", network=NetworkSettings(width=0.25, stages=2, embed_dim=32, weights=weights),
-                       train=TrainSettings(steps=steps, batch=4), threads=1)
+                       train=TrainSettings(steps=steps, batch=4, margin_frac=0.5), threads=1)
 
 
 def test_dense_search_puts_the_peak_on_the_pasted_crop():

@@ -166,13 +166,12 @@ def test_bad_inputs_name_the_file(scene, tmp_path):
 
 
 def test_settings_come_from_config(config):
-    from wrivinder.config import geolocate_settings, geolocate_settings_from
-    values = geolocate_settings(config)
-    settings = geolocate_settings_from(values)
+    from wrivinder.config import workflow_settings
+    settings = workflow_settings(config).geolocate
     assert settings.seed == config["seed"] and settings.fine.backend == config["geolocate"]["fine"]["backend"]
     assert settings.ransac_max_error_m == config["geolocate"]["ransac_max_error_m"]
-    assert isinstance(settings.fine, FineSettings) and values["fine"]["max_shift_m"] == settings.fine.max_shift_m
-    assert geolocate_settings_from(geolocate_settings({"seed": 3})) == GeolocateSettings(seed=3)  # defaults
+    assert isinstance(settings.fine, FineSettings)
+    assert workflow_settings({"seed": 3}).geolocate == GeolocateSettings(seed=3)  # defaults
 
 
 def test_the_placed_render_lies_on_the_tile_as_a_geotiff(scene, tmp_path):

@@ -9,7 +9,7 @@ import pytest
 import torch
 
 from test_zenith_vertical import _angle, _world
-from wrivinder.config import metric_settings, zenith_settings, zenith_settings_from
+from wrivinder.config import mono_depth_enabled, segmentation_needs_photos, workflow_settings
 from wrivinder.errors import InputError
 from wrivinder.metric.depth import DepthEstimator, depth_pairs
 from wrivinder.metric.footprint import estimate_scale
@@ -18,7 +18,8 @@ from wrivinder.splat.views import image_observations, sparse_points
 from wrivinder.zenith import stage
 from wrivinder.zenith.segment import (GroundLabels, Segmenter, ground_label_ids, label_points, majority_vote,
                                       normalise_label, segment_ground)
-from wrivinder.zenith.settings import MetricSettings, SegmentationSettings, ZenithSettings
+from wrivinder.metric.settings import MetricSettings
+from wrivinder.zenith.settings import SegmentationSettings, ZenithSettings
 from wrivinder.zenith.vertical import find_vertical
 
 W, H, F = 200, 100, 100.0
@@ -242,12 +243,10 @@ def test_learned_labels_are_intersected_with_the_plane_band():
 
 def test_without_weights_the_default_path_is_unchanged(config, monkeypatch):
     points, centres, R, _, _, _ = _world()
-    # params of the default config hold no learned-backend key
-    assert set(zenith_settings(config)) == {"camera_height_m", "pixel_gsd_fraction", "default_pixel_m",
-                                            "ground_band_frac", "max_pixels", "frame_radius_heights",
-                                            "frame_cell_heights", "seed"}
-    assert set(metric_settings(config)) == {"backend", "camera_height_m", "height_tolerance", "known_metres_per_unit"}
-    assert zenith_settings_from(zenith_settings(config)).segmentation == SegmentationSettings()
+    # the default config selects no learned backend: the rules read no photos for them
+    settings = workflow_settings(config)
+    assert settings.zenith.segmentation == SegmentationSettings() and settings.metric.backend == "camera_height"
+    assert not segmentation_needs_photos(settings) and not mono_depth_enabled(settings)
     before = find_vertical(points, centres, R, np.random.default_rng(0))
     for seg in (SegmentationSettings(), SegmentationSettings(backend="learned")):  # learned, no weights
         vertical, report = stage.find_ground(None, points, centres, R, None, ZenithSettings(segmentation=seg))
@@ -265,13 +264,13 @@ def test_without_weights_the_default_path_is_unchanged(config, monkeypatch):
 
 def test_config_keys_for_the_learned_backends(config):
     with pytest.raises(ValueError, match="metric.depth_weights"):
-        metric_settings({**config, "metric": {**config["metric"], "backend": "mono_depth"}})
-    mono = metric_settings({**config, "metric": {**config["metric"], "backend": "mono_depth", "depth_weights": "/w"}})
-    assert MetricSettings(**mono).depth_weights == "/w" and mono["seed"] == config["seed"]
-    learned = {**config, "zenith": {**config["zenith"], "segmentation": {"backend": "learned", "weights": "/s",
-                                                                         "ground_classes": ["road"]}}}
-    settings = zenith_settings_from(zenith_settings(learned))
-    assert settings.segmentation == SegmentationSettings("learned", "/s", 2.0, ("road",))
+        workflow_settings({**config, "metric": {**config["metric"], "backend": "mono_depth"}})
+    mono = workflow_settings({**config, "metric": {**config["metric"], "backend": "mono_depth", "depth_weights": "/w"}})
+    assert mono.metric.depth_weights == "/w" and mono.metric.seed == config["seed"] and mono_depth_enabled(mono)
+    learned = workflow_settings({**config, "zenith": {**config["zenith"], "segmentation": {
+        "backend": "learned", "weights": "/s", "ground_classes": ["road"]}}})
+    assert learned.zenith.segmentation == SegmentationSettings("learned", "/s", 2.0, ("road",))
+    assert segmentation_needs_photos(learned)
     with pytest.raises(ValueError, match="mono_depth needs"):
         estimate_scale({}, MetricSettings(backend="mono_depth"))
 

@@ -10,6 +10,7 @@ from helpers import reconstruction_with_centres
 from wrivinder.geodesy import LocalFrame
 from wrivinder.io import read_json, write_json
 from wrivinder.metrics import geolocation_errors, percentile67, run_metrics, scene_metrics, stage_seconds
+from wrivinder.world2model_settings import World2ModelSettings
 
 LAT0, LON0, ALT0 = 39.1615, -76.8975, 60.0
 
@@ -139,7 +140,8 @@ def test_scene_without_satellite_has_world2model_only(tmp_path):
     model = truth_xyz / 4.0 + [1.0, 2.0, 3.0]  # a similarity of the truth: World2Model ~ 0
     res = _results(tmp_path, names, model, given=13)
     m = scene_metrics("lund_like", res / "sfm.json", res / "sparse", root, ground_truth_csv=root / "cameras_gt.csv",
-                      benchmark_dir=res / "benchmarks", max_error_m=1.0)
+                      benchmark_dir=res / "benchmarks",
+                      world2model_settings=World2ModelSettings(ransac_max_error_m=1.0))
     assert m["ground_truth"] is True and m["ground_truth_source"] == "cameras_gt.csv"
     assert m["geolocation"]["possible"] is False and "no satellite tile" in m["geolocation"]["reason"]
     assert m["summary"]["p67_m"] is None and m["summary"]["centroid_m"] is None

@@ -25,8 +25,8 @@ def _metrics(scene, given=100, registered=98, w2m=0.9, p67=2.1, mean=2.3, centro
                         "run_time_min": minutes}, **extra}
 
 
-def test_table_from_two_metrics_dicts(tmp_path, config):
-    entries = {s: config["scenes"][s] for s in ("APL_Front_Door", "synth_tiny")}
+def test_table_from_two_metrics_dicts(tmp_path, registry):
+    entries = {s: registry.table_entry(s) for s in ("APL_Front_Door", "synth_tiny")}
     no_sat = _metrics("synth_tiny", given=12, registered=12, w2m=0.02, p67=None, mean=None, centroid=None, minutes=3.0)
     no_sat["geolocation"]["reason"] = "no satellite tile: geolocation was not possible (World2Model only)"
     table = build_table([_metrics("APL_Front_Door"), no_sat], entries)
@@ -49,8 +49,8 @@ def test_table_from_two_metrics_dicts(tmp_path, config):
     assert "Geolocation p67 (m)" in tex and "--" in tex  # not-available cells
 
 
-def test_paper_nan_and_below_registration_rule_are_marked(config):
-    entry = registry_entry_for_params(config["scenes"]["siteSTR0001"])  # the paper's World2Model is NaN
+def test_paper_nan_and_below_registration_rule_are_marked(registry):
+    entry = registry_entry_for_params(registry.table_entry("siteSTR0001"))  # the paper's World2Model is NaN
     assert entry["paper"]["world2model_m"] is None
     m = _metrics("siteSTR0001", given=2705, registered=1500, w2m=None)
     m["world2model"]["below_registration_rule"] = True
@@ -66,7 +66,10 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snake
 
 
 def _workdir(tmp_path, config, scenes: dict) -> Path:
-    cfg = {**config, "scenes": scenes, "scenes_dir": str(tmp_path / "scenes")}
+    """A config whose registry is ``scenes`` (the paper's figures as shipped), scenes under tmp_path/scenes."""
+    (tmp_path / "scenes.yaml").write_text(yaml.safe_dump(scenes))
+    cfg = {**config, "scenes_file": str(tmp_path / "scenes.yaml"), "scenes_dir": str(tmp_path / "scenes"),
+           "paper_figures": str(REPO / config["paper_figures"])}
     path = tmp_path / "config.yaml"
     path.write_text(yaml.safe_dump(cfg))
     return path
@@ -85,12 +88,12 @@ def _site(tmp_path, name, satellite=False):
     return root
 
 
-def test_table_rule_on_two_scenes_from_their_metrics(tmp_path, config):
+def test_table_rule_on_two_scenes_from_their_metrics(tmp_path, config, registry):
     _site(tmp_path, "siteA")
     scenes = {"siteA": {"display_name": "Site A", "dataset_type": "Street walk", "source": "mine",
                         "satellite_source": "none"},
-              "APL_Front_Door": config["scenes"]["APL_Front_Door"],  # registered but not on disk: no row
-              "synth_tiny": config["scenes"]["synth_tiny"]}
+              "APL_Front_Door": registry.entry("APL_Front_Door"),  # registered but not on disk: no row
+              "synth_tiny": registry.entry("synth_tiny")}
     configfile = _workdir(tmp_path, config, scenes)
     for scene in ("siteA", "synth_tiny"):
         write_json(tmp_path / "results" / scene / "metrics.json", _metrics(scene, given=12, registered=12))
@@ -176,16 +179,3 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
     report = _run([*allowed, "--report", str(tmp_path / "report.html"), "--", "all_scenes"], tmp_path, configfile)
     assert report.returncode == 0, report.stderr[-3000:]
     assert "overlay.png" in report.stdout + report.stderr
-
-
-def test_table_scenes_are_those_with_data(tmp_path, config):
-    from wrivinder.config import scenes_with_data
-
-    cfg = {**config, "scenes_dir": str(tmp_path)}
-    (tmp_path / "APL_Back_Door" / "images").mkdir(parents=True)
-    names = scenes_with_data(cfg, registry_base=REPO)
-    synthetic = [s for s, e in config["scenes"].items() if "synthetic" in e]
-    assert set(synthetic) | {"APL_Back_Door"} <= set(names)
-    assert "APL_Front_Door" not in names and "siteSTR0001" not in names
-    assert ("lund" in names) == (REPO / config["scenes"]["lund"]["root"] / "images").is_dir()
-    assert names == [s for s in config["scenes"] if s in names]  # registry order

@@ -1,6 +1,5 @@
 """Feature extraction: affine-adapted SIFT frames when asked for."""
 
-import cv2  # noqa: F401
 import numpy as np
 import pycolmap
 

@@ -1,7 +1,6 @@
 """The models beside the largest: which are written to be geolocated on their own, and the
 verified photo pairs that link models (read back from the SfM database)."""
 
-import cv2  # noqa: F401  (before pycolmap)
 import pycolmap
 from helpers import reconstruction_with_centres
 

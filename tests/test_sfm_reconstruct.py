@@ -1,6 +1,5 @@
 """SfM on the tiny synthetic scene, and its refusal to go on with too little."""
 
-import cv2  # noqa: F401
 import numpy as np
 import pandas as pd
 import pycolmap

@@ -2,12 +2,13 @@
 splats hide the ground, robust to one wrong view, and placed better than the splat render
 on the tiny scene."""
 
-import cv2  # noqa: F401  (before pycolmap)
+import cv2
 import numpy as np
 import pycolmap
 
 from wrivinder.zenith.frame import ZenithFrame
-from wrivinder.zenith.ortho import OrthoSettings, OrthoView, _points_depth, ortho_mosaic, weighted_median
+from wrivinder.zenith.ortho import OrthoView, _points_depth, ortho_mosaic, weighted_median
+from wrivinder.zenith.settings import OrthoSettings
 
 FOCAL, W, H = 300.0, 320, 240
 

@@ -7,7 +7,8 @@ import pycolmap
 
 from wrivinder.metric.footprint import run_metric
 from wrivinder.world2model import camera_centres, world2model
-from wrivinder.zenith.settings import MetricSettings, ZenithSettings
+from wrivinder.metric.settings import MetricSettings
+from wrivinder.zenith.settings import ZenithSettings
 from wrivinder.zenith.stage import run_zenith
 
 

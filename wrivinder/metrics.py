@@ -15,7 +15,6 @@ import logging
 import math
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pandas as pd
 import pycolmap
@@ -27,6 +26,7 @@ from .ground_truth import scene_ground_truth
 from .io import read_json, write_json
 from .scene import list_images, load_ground_truth, read_camera_table
 from .world2model import MIN_REGISTERED_FRACTION, camera_centres, world2model
+from .world2model_settings import World2ModelSettings
 
 log = logging.getLogger(__name__)
 
@@ -115,12 +115,12 @@ def load_scene_ground_truth(scene_root, ground_truth_csv=None) -> tuple[pd.DataF
     return scene_ground_truth(scene_root)
 
 
-def _world2model_section(sparse_dir, truth, images_given, max_error_m, seed) -> dict:
+def _world2model_section(sparse_dir, truth, images_given, settings: World2ModelSettings) -> dict:
     if truth is None:
         return {"p67_m": None, "reason": "no ground truth"}
     rec = pycolmap.Reconstruction(str(sparse_dir))
     try:
-        result = world2model(camera_centres(rec), truth, images_given, max_error_m, seed)
+        result = world2model(camera_centres(rec), truth, images_given, settings.ransac_max_error_m, settings.seed)
     except ValueError as err:
         return {"p67_m": None, "reason": str(err)}
     section = result.as_dict()
@@ -152,7 +152,8 @@ def per_model_errors(cameras_gps, truth: pd.DataFrame) -> list[dict]:
 
 
 def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None, ground_truth_csv=None,
-                  models_json=None, benchmark_dir=None, max_error_m: float = 5.0, seed: int = 0) -> dict:
+                  models_json=None, benchmark_dir=None,
+                  world2model_settings: World2ModelSettings = World2ModelSettings()) -> dict:
     """metrics.json's content. ``cameras_gps`` is None for a scene without a satellite tile
     (geolocation was not possible); the ground truth is ``ground_truth_csv`` or EXIF GPS;
     ``models_json`` is the merge of the scene's geolocated SfM models (verdict, coverage)."""
@@ -187,7 +188,7 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
             geo["render_source"] = located.get("source")
             out["coverage"] = located.get("coverage")
     out["geolocation"] = geo
-    out["world2model"] = _world2model_section(sparse_dir, truth, given, max_error_m, seed)
+    out["world2model"] = _world2model_section(sparse_dir, truth, given, world2model_settings)
 
     seconds = stage_seconds(benchmark_dir)
     total = float(sum(seconds.values()))

@@ -10,11 +10,12 @@ import pandas as pd
 from .geodesy import GeoGrid
 from .placement import Placement, fit_similarity_2d
 from .world2model import world2model
+from .world2model_settings import World2ModelSettings
 from .zenith.frame import ZenithFrame
 
 
 def zenith_to_satellite_true(pixels, frame: ZenithFrame, model_centres: dict, ground_truth: pd.DataFrame,
-                             grid: GeoGrid, max_error_m: float = 5.0) -> np.ndarray:
+                             grid: GeoGrid, max_error_m: float = World2ModelSettings().ransac_max_error_m) -> np.ndarray:
     """(N, 2) zenith pixels on the ground plane -> (N, 2) their true satellite pixels."""
     fit = world2model(model_centres, ground_truth, len(model_centres), max_error_m)
     local = fit.similarity.apply(frame.pixel_to_model(np.asarray(pixels, float)))
@@ -24,7 +25,7 @@ def zenith_to_satellite_true(pixels, frame: ZenithFrame, model_centres: dict, gr
 
 
 def true_placement(frame: ZenithFrame, model_centres: dict, ground_truth: pd.DataFrame, grid: GeoGrid,
-                   max_error_m: float = 5.0) -> Placement:
+                   max_error_m: float = World2ModelSettings().ransac_max_error_m) -> Placement:
     """The similarity zenith -> satellite pixels that the ground truth implies."""
     u, v = np.meshgrid(np.linspace(0, frame.width, 5), np.linspace(0, frame.height, 5))
     zenith_px = np.column_stack([u.ravel(), v.ravel()])

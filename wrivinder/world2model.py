@@ -7,7 +7,6 @@ registered (the paper's rule)."""
 
 from dataclasses import dataclass
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pandas as pd
 import pycolmap

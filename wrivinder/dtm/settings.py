@@ -1,6 +1,8 @@
-"""Settings of the dtm stage (defaults; config.yaml overrides them)."""
+"""Settings of the dtm stage (defaults; config.yaml's ``dtm:`` overrides them)."""
 
 from dataclasses import dataclass, field
+
+from ..typed_settings import inherited, runtime
 
 
 @dataclass(frozen=True)
@@ -13,10 +15,10 @@ class NetworkSettings:
 
 @dataclass(frozen=True)
 class TrainSettings:
-    steps: int = 150
-    batch: int = 16
+    steps: int = 100
+    batch: int = 12
     lr: float = 2e-3
-    margin_frac: float = 0.5  # candidate region = template + this x template size on each side
+    margin_frac: float = 0.25  # candidate region = template + this x template size on each side
     rotation_jitter_deg: float | None = None  # default: half the search's rotation step
     scale_jitter: float | None = None  # default: half the search's scale step
     degrade: bool = True  # blur, blobby jitter, colour shifts, holes: look like a splat render
@@ -25,15 +27,16 @@ class TrainSettings:
 @dataclass(frozen=True)
 class DtmSettings:
     backend: str = "ncc_auto"  # ncc | ncc_intensity | ncc_gradient | ncc_all | ncc_auto | dtm
-    sources: tuple = ("ortho", "splat")  # renders searched: the photos' ground mosaic, the splats seen from above
+    sources: tuple[str, ...] = ("ortho", "splat")  # renders searched: the photos' ground mosaic, the splats seen from above
     work_gsd_m: float = 0.3  # matching resolution; the tile is resampled to it
     rotations: int = 36  # search angles over the full turn (the zenith x axis knows no north)
     rotation_prior: str = "none"  # none | manhattan: only angles that align the dominant directions
     prior_half_width_deg: float = 6.0  # manhattan: angles within this of each quarter-turn alignment
     prior_step_deg: float = 3.0
     prior_min_coherence: float = 0.1  # below this in either image, the full turn is searched
-    scales: tuple = (0.9, 1.0, 1.1)  # x the metric stage's footprint scale
-    scale_check_range: tuple = (0.5, 2.0)  # a coarse search over these factors checks the footprint's scale
+    # x the metric stage's footprint scale (approximate: ~14 % off on synth_area_02)
+    scales: tuple[float, ...] = (0.8, 0.9, 1.0, 1.1, 1.2)
+    scale_check_range: tuple[float, float] = (0.5, 2.0)  # a coarse search over these factors checks the footprint's scale
     scale_check_steps: int = 15  # factors in that range, evenly in log scale (0: no check)
     scale_check_gsd_m: float = 0.6  # its matching resolution ...
     scale_check_max_px: int = 200  # ... coarser where the render's ground would span more pixels than this
@@ -44,5 +47,5 @@ class DtmSettings:
     prior: dict | None = None  # {lat, lon, radius_m}: search only there (default: the whole tile)
     network: NetworkSettings = field(default_factory=NetworkSettings)
     train: TrainSettings = field(default_factory=TrainSettings)
-    seed: int = 0
-    threads: int = 2
+    seed: int = inherited(0, "seed")
+    threads: int = runtime(2)

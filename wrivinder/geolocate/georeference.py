@@ -3,7 +3,6 @@ frame the geolocation found (x east, y north, z up, metres; a transverse Mercato
 placed render's centre, named in ``georeferenced.json`` by its PROJ string), so COLMAP,
 OpenDroneMap or a 3DGS viewer can use them beside the tile."""
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pycolmap
 

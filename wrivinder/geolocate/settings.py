@@ -2,6 +2,8 @@
 
 from dataclasses import dataclass, field
 
+from ..typed_settings import inherited
+
 FINE_BACKENDS = ("dense", "ecc", "features", "learned", "none")
 
 
@@ -60,13 +62,14 @@ class MergeSettings:
     # (weaker pairs across models were look-alikes 44-64 m apart on a split V2)
     agree_m: float = 30.0
     link_min_inliers: int = 100
-    min_confidence: float = 0.6  # the verdict's (geolocate.verdict.min_confidence)
+    min_confidence: float = inherited(0.6, "geolocate.verdict.min_confidence")
 
 
 @dataclass(frozen=True)
 class GeolocateSettings:
     fine: FineSettings = field(default_factory=FineSettings)
     verdict: VerdictSettings = field(default_factory=VerdictSettings)
+    merge: MergeSettings = field(default_factory=MergeSettings)  # its own rule (geolocate.smk: merge)
     grid_step_px: float = 4.0  # zenith-pixel spacing of the ground correspondences
     max_correspondences: int = 4000  # per kind (ground grid, SfM points), thinned at random (seeded)
     use_sfm_points: bool = True  # add SfM ground-band points, via their nearest rendered splat
@@ -74,4 +77,4 @@ class GeolocateSettings:
     ransac_max_error_m: float = 0.5  # inlier threshold of the model -> local similarity
     max_up_error_deg: float = 2.0  # the similarity must keep model up (zenith frame) as local up
     ground_altitude_m: float | None = None  # ellipsoidal altitude of the ground; None: alt left blank
-    seed: int = 0
+    seed: int = inherited(0, "seed")

@@ -10,7 +10,6 @@ import logging
 import time
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 
 from ..errors import InputError, StageError
@@ -91,7 +90,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     rec = load_reconstruction(sparse_dir)
     if settings.use_sfm_points:
         xyz, _ = sparse_points(rec)
-        band = float(zenith_report.get("ground_band_units", 0.35 * zenith_report["camera_height_median_units"]))
+        band = float(zenith_report["ground_band_units"])
         means = read_ply(splat_ply).means
         parts.append(sfm_correspondences(xyz, means, frame, placement, alpha, sat.grid, world, band, thr,
                                          settings.nearest_splat_px, settings.max_correspondences, settings.seed))

@@ -15,7 +15,7 @@ import torch
 
 from ..checkpoints import load_checkpoint, read_rgb, require_transformers
 from ..errors import InputError
-from ..zenith.settings import MetricSettings
+from .settings import MetricSettings
 from .scale import ScaleEstimate, scale_from_depth_pairs
 
 log = logging.getLogger(__name__)

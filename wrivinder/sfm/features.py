@@ -7,7 +7,6 @@ with COLMAP's default prior."""
 from collections import defaultdict
 from pathlib import Path
 
-import cv2  # noqa: F401  (must load before pycolmap: the other order breaks PNG writes)
 import pycolmap
 
 from ..exif import read_photo_info

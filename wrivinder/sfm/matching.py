@@ -16,7 +16,6 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pycolmap
 

@@ -11,7 +11,6 @@ with its inliers and the merge decides which to trust.
 
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import pycolmap
 
 from ..io import atomic_dir

@@ -7,7 +7,6 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
 import numpy as np
 import pycolmap
 

@@ -1,6 +1,8 @@
-"""Settings of the SfM stage (defaults; config.yaml overrides them)."""
+"""Settings of the SfM stage (defaults; config.yaml's ``sfm:`` overrides them)."""
 
 from dataclasses import dataclass
+
+from ..typed_settings import inherited, runtime
 
 
 @dataclass(frozen=True)
@@ -12,7 +14,7 @@ class SfmSettings:
     # Affine-adapted SIFT: on V2 (eye-level photos pitched at the ground) photos with no verified
     # neighbour 13 -> 3; extraction and matching take 25-90 % longer (benchmarks/README.md).
     affine_shape: bool = True
-    exhaustive_max_images: int = 120
+    exhaustive_max_images: int = 160
     # From this many photos up to exhaustive_max_images, pairs are grown from a reduced-feature
     # pass instead of all matched (sfm/matching.py): on V2 matching 499 -> 208 s, 127 -> 126 photos.
     pair_graph_min_images: int = 100
@@ -35,5 +37,5 @@ class SfmSettings:
     # Models after the largest with at least this many photos are geolocated on their own. Each
     # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).
     min_model_images: int = 10
-    seed: int = 0
-    threads: int = 2
+    seed: int = inherited(0, "seed")
+    threads: int = runtime(2)

@@ -1,6 +1,8 @@
-"""Settings of the splat stage (defaults; config.yaml overrides them)."""
+"""Settings of the splat stage (defaults; config.yaml's ``splat:`` overrides them)."""
 
 from dataclasses import dataclass, field
+
+from ..typed_settings import inherited, runtime
 
 
 @dataclass(frozen=True)
@@ -32,7 +34,8 @@ class SplatSettings:
     lr_opacity: float = 5e-2
     lr_scales: float = 5e-3
     lr_quats: float = 1e-3
+    lr_background: float = 1e-2  # the learned background colour's rate (not scaled by lr_scale)
     init_opacity: float = 0.1
     densify: DensifySettings = field(default_factory=DensifySettings)
-    seed: int = 0
-    threads: int = 2
+    seed: int = inherited(0, "seed")
+    threads: int = runtime(2)

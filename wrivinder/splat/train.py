@@ -83,7 +83,7 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     rates = {"means": settings.lr_means * extent * k, "quats": settings.lr_quats * k, "log_scales": settings.lr_scales * k,
              "logit_opacities": settings.lr_opacity * k, "sh0": settings.lr_sh0 * k, "shN": settings.lr_sh0 * k / 20}
     optimizer = torch.optim.Adam([{"params": [params[n]], "lr": lr, "name": n} for n, lr in rates.items()]
-                                 + [{"params": [background], "lr": 1e-2, "name": "background"}], eps=1e-15)
+                                 + [{"params": [background], "lr": settings.lr_background, "name": "background"}], eps=1e-15)
     means_group = next(g for g in optimizer.param_groups if g["name"] == "means")
     strategy = DensifyStrategy(settings.densify, settings.iterations, extent, len(xyz))
     degree_every = max(settings.iterations // (3 * max(settings.sh_degree, 1)), 1)

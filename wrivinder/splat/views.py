@@ -3,7 +3,7 @@
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2  # noqa: F401  (before pycolmap)
+import cv2
 import numpy as np
 import pycolmap
 import torch

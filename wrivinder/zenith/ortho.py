@@ -30,20 +30,9 @@ from ..splat.rasterize import Camera, rasterize
 from ..splat.views import load_reconstruction, sparse_points
 from .frame import ZenithFrame
 from .png import write_rgba_png
+from .settings import OrthoSettings
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class OrthoSettings:
-    min_elevation_deg: float = 6.0  # views of a ground point flatter than this are not used
-    depth_tolerance: float = 0.1  # hidden where something is this fraction of the point's depth nearer ...
-    depth_tolerance_heights: float = 0.25  # ... or this x the camera height nearer, whichever is less
-    depth_downscale: float = 8.0  # occlusion depth rendered at photo size / this
-    photo_max_px: int = 1024  # photos sampled at most this size (longer side)
-    block_px: int = 256  # zenith pixels are mosaicked in blocks of this side
-    min_views: int = 1  # a pixel seen by fewer photos stays transparent
-    splat_occlusion_min_psnr: float = 20.0  # splats with a lower held-out PSNR (dB) do not occlude
 
 
 @dataclass

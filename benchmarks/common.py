@@ -1,0 +1,68 @@
+"""What every benchmark needs: the repository, its config and scene registry, the machine it ran
+on, the commit, where a scene's run lives and where records go.
+
+Benchmarks run from the repository root as modules (``python -m benchmarks.sfm_benchmark``),
+so they import the library as installed or checked out, without touching ``sys.path``."""
+
+import json
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+import pycolmap
+
+from wrivinder.config import WorkflowSettings, read_config, workflow_settings
+from wrivinder.registry import SceneRegistry
+
+REPO = Path(__file__).resolve().parents[1]
+RECORDS = REPO / "benchmarks" / "results"  # the measured figures, one JSON line per record
+
+
+def config() -> dict:
+    """config.yaml as the workflow reads it when run from the repository root."""
+    return read_config(REPO / "config.yaml")
+
+
+def settings(values: dict | None = None) -> WorkflowSettings:
+    """Every stage's settings from ``values`` (default: config.yaml's)."""
+    return workflow_settings(config() if values is None else values)
+
+
+def registry(values: dict | None = None) -> SceneRegistry:
+    return SceneRegistry.from_config(config() if values is None else values, REPO)
+
+
+def scene_dir(scene: str, values: dict | None = None) -> Path:
+    """The scene folder as the workflow sees it when run from the repository root."""
+    root = registry(values).root(scene)
+    return root if root.is_absolute() else REPO / root
+
+
+def run_dir(scene: str) -> Path:
+    """Where ``snakemake`` run from the repository root writes the scene's stages (``results/{scene}``)."""
+    return REPO / "results" / scene
+
+
+def machine() -> dict:
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor())
+    mem_gib = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2 ** 30
+    return {"cpu": cpu, "cores": os.cpu_count(), "memory_gib": round(mem_gib, 1), "python": platform.python_version(),
+            "pycolmap": pycolmap.__version__}
+
+
+def git_commit() -> str:
+    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, capture_output=True, text=True)
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO, capture_output=True,
+                           text=True).stdout.strip()
+    return (done.stdout.strip() or "unknown") + ("+dirty" if dirty else "")
+
+
+def append_record(name: str, record: dict, out: Path | None = None) -> Path:
+    """One JSON line appended to ``benchmarks/results/<name>`` (or ``out``); returns the path."""
+    path = out or RECORDS / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("a") as fh:
+        fh.write(json.dumps(record) + "\n")
+    return path
