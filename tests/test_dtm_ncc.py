@@ -58,8 +58,8 @@ def test_auto_channels_follow_the_colour_the_render_holds():
 
 
 def test_reduced_search_finds_the_same_peaks_as_the_full_volume():
+    from wrivinder.dtm.heatmap import Pooler, pooled_heatmap
     from wrivinder.dtm.ncc import ncc_reduced_search
-    from wrivinder.dtm.window import Pooler, pooled_heatmap
 
     rgba = render_like(4)
     truth = Placement((150.0, 170.0), 200.0, 1.1, (60, 40))
@@ -79,8 +79,8 @@ def test_reduced_search_finds_the_same_peaks_as_the_full_volume():
 
 
 def test_reduced_search_keeps_to_the_prior_window():
+    from wrivinder.dtm.heatmap import Pooler
     from wrivinder.dtm.ncc import ncc_reduced_search
-    from wrivinder.dtm.window import Pooler
 
     rgba = render_like(3)
     truth = Placement((181.0, 143.0), 70.0, 1.0, (60, 40))

@@ -13,10 +13,9 @@ import torch
 from ..errors import InputError
 from .images import warp_template
 from .network import TemplateMatcher, masked_cosine
-from .pairs import PairSampler
 from .scores import ScoreMaps
 from .settings import DtmSettings
-from .train import to_tensor, train_matcher
+from .train import PairSampler, to_tensor, train_matcher
 
 log = logging.getLogger(__name__)
 SEARCH_SHIFTS = 2  # tile embeddings per axis: feature stride 8 -> placement grid of 4 px

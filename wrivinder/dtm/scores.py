@@ -3,12 +3,15 @@ kept whole (``ScoreMaps``) or reduced as it is computed (``ReducedScores``: the 
 rotations and scales per centre, the pooled heatmap, and the neighbourhood of any peak
 recomputed on demand), so that a large tile is searched in bounded memory. A matcher that
 can score any placement near a grid centre (NCC) passes that as ``rescore``, so peaks can
-be refined between the grid's angles and scales."""
+be refined between the grid's angles and scales. A prior region (a known rough position)
+masks the candidates outside it."""
 
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+
+from ..geodesy import GeoGrid, geodesic_distance_m
 
 
 @dataclass
@@ -86,3 +89,29 @@ class ReducedScores:
 
     def neighbourhood(self, s: int, r: int, y: int, x: int) -> np.ndarray:
         return self.local(s, r, y, x)
+
+
+def prior_mask(shape, stride: float, grid: GeoGrid, work_per_sat: float, prior: dict | None):
+    """(H, W) bool: the candidate centres inside ``prior`` ({lat, lon, radius_m}); None
+    without a prior (every centre is searched)."""
+    if prior is None:
+        return None
+    H, W = shape
+    cols = np.arange(W) * stride / work_per_sat
+    rows = np.arange(H) * stride / work_per_sat
+    cc, rr = np.meshgrid(cols, rows)
+    lon, lat = grid.pixel_to_lonlat(cc.ravel(), rr.ravel())
+    inside = geodesic_distance_m(lat, lon, prior["lat"], prior["lon"]).reshape(H, W) <= prior["radius_m"]
+    if not inside.any():
+        raise ValueError(f"the prior region ({prior['lat']}, {prior['lon']}, {prior['radius_m']} m) "
+                         "does not overlap the satellite tile")
+    return inside
+
+
+def apply_prior(maps: ScoreMaps, grid: GeoGrid, work_per_sat: float, prior: dict | None) -> int:
+    """Candidates outside ``prior`` ({lat, lon, radius_m}) score -inf; returns how many remain."""
+    inside = prior_mask(maps.shape[2:], maps.stride, grid, work_per_sat, prior)
+    if inside is None:
+        return int(np.isfinite(maps.scores[0, 0]).sum())
+    maps.scores[:, :, ~inside] = -np.inf
+    return int(inside.sum())

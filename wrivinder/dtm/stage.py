@@ -15,15 +15,14 @@ from ..placement import Placement, placement_error
 from ..progress import Progress
 from ..satellite import load_satellite
 from ..zenith.png import read_rgba_png
+from .heatmap import Pooler, heatmap_picture, pooled_heatmap
 from .images import fill_off_ground, ground_extent, resample_tile
 from .ncc import MODES, ncc_reduced_search, ncc_score_maps
 from .orientation import manhattan_rotations
 from .peaks import confidence, find_peaks, refine_between_nodes
-from .picture import heatmap_picture
 from .scale_check import judge_profile, scale_profile, wide_scales
-from .scores import ScoreMaps
+from .scores import ScoreMaps, apply_prior, prior_mask
 from .settings import DtmSettings
-from .window import Pooler, apply_prior, pooled_heatmap, prior_mask
 
 log = logging.getLogger(__name__)
 
