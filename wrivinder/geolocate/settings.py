@@ -4,8 +4,6 @@ from dataclasses import dataclass, field
 
 from ..typed_settings import inherited
 
-FINE_BACKENDS = ("dense", "ecc", "features", "learned", "none")
-
 
 @dataclass(frozen=True)
 class FineSettings:

@@ -22,14 +22,30 @@ from ..splat.views import load_reconstruction, sparse_points
 from ..world2model import camera_centres, camera_rotations
 from ..zenith.frame import ZenithFrame
 from ..zenith.png import read_rgba_png
-from .cameras import cameras_to_wgs84, fit_model_to_world, residual_stats, write_cameras_csv
-from .correspond import (Correspondences, ground_correspondences, metres_per_model_unit, placement_frame,
-                         sfm_correspondences)
+from .cameras import (
+    cameras_to_wgs84,
+    fit_model_to_world,
+    residual_stats,
+    write_cameras_csv,
+)
+from .correspond import (
+    Correspondences,
+    ground_correspondences,
+    metres_per_model_unit,
+    placement_frame,
+    sfm_correspondences,
+)
+from .fine.learned import KeypointMatcher
 from .georaster import write_zenith_geotiff
-from .matcher import KeypointMatcher
 from .settings import GeolocateSettings
-from .verify import (candidates_from_dtm, candidates_from_scale_checks, cross_candidates, judge, refine_candidates,
-                     scale_evidence)
+from .verify import (
+    candidates_from_dtm,
+    candidates_from_scale_checks,
+    cross_candidates,
+    judge,
+    refine_candidates,
+    scale_evidence,
+)
 
 log = logging.getLogger(__name__)
 

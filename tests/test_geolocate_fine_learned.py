@@ -3,11 +3,11 @@ EfficientLoFTR made here: nothing is downloaded) and runs inside fine alignment.
 
 import numpy as np
 import pytest
-
 from test_geolocate_fine import GSD, TRUTH, _render, _start, _tile
+
 from wrivinder.errors import InputError
 from wrivinder.geolocate.fine import refine_placement
-from wrivinder.geolocate.matcher import KeypointMatcher
+from wrivinder.geolocate.fine.learned import KeypointMatcher
 from wrivinder.geolocate.settings import FineSettings
 
 
@@ -18,7 +18,8 @@ def tiny_eloftr(tmp_path_factory):
     pytest.importorskip("transformers")
     from transformers import EfficientLoFTRConfig, EfficientLoFTRForKeypointMatching
     from transformers.models.efficientloftr.image_processing_pil_efficientloftr import (
-        EfficientLoFTRImageProcessorPil)
+        EfficientLoFTRImageProcessorPil,
+    )
 
     folder = tmp_path_factory.mktemp("eloftr")
     torch.manual_seed(0)
