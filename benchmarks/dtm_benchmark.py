@@ -25,8 +25,8 @@ from wrivinder.metric.footprint import sat_per_zenith_px
 from wrivinder.placement import placement_error
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth
-from wrivinder.splat.views import load_reconstruction
-from wrivinder.truth import true_placement
+from wrivinder.sfm.model import load_reconstruction
+from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
 from wrivinder.zenith.frame import ZenithFrame
 from wrivinder.zenith.png import read_rgba_png

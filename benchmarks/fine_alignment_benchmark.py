@@ -15,7 +15,7 @@ Per trial the stage itself (`run_geolocate`) runs twice on a dtm.json holding th
 placement, in a temporary folder: once with config.yaml's fine settings (refine_placement,
 then correspondences, model -> world similarity, camera GPS) and once with
 `fine.backend: none`. Placement errors (centre, rotation, scale against the truth) and the
-cameras' mean geolocation error against cameras_gt.csv (wrivinder.metrics) are recorded for
+cameras' mean geolocation error against cameras_gt.csv (wrivinder.evaluation) are recorded for
 both, with whether the refinement was accepted and its seconds. An unperturbed reference
 (start = truth) is run too. Appends one record per scene to
 benchmarks/results/fine_alignment.jsonl with the machine, and prints a summary table.
@@ -45,7 +45,7 @@ from benchmarks.dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG
 from wrivinder.config import WorkflowSettings
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.io import read_json, write_json
-from wrivinder.metrics import (
+from wrivinder.evaluation import (
     geolocation_errors,
     load_predictions,
     load_scene_ground_truth,
@@ -53,8 +53,8 @@ from wrivinder.metrics import (
 from wrivinder.placement import Placement, placement_error, wrap_degrees
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth
-from wrivinder.splat.views import load_reconstruction
-from wrivinder.truth import true_placement
+from wrivinder.sfm.model import load_reconstruction
+from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
 from wrivinder.zenith.frame import ZenithFrame
 

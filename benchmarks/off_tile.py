@@ -39,11 +39,11 @@ from wrivinder.errors import InputError, StageError
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.io import read_json, write_json
 from wrivinder.metric.footprint import in_tile_pixels
-from wrivinder.metrics import geolocation_errors, load_predictions
+from wrivinder.evaluation import geolocation_errors, load_predictions
 from wrivinder.satellite import read_tile_grid
 from wrivinder.scene import load_ground_truth
-from wrivinder.splat.views import load_reconstruction
-from wrivinder.truth import true_placement
+from wrivinder.sfm.model import load_reconstruction
+from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
 from wrivinder.zenith.frame import ZenithFrame
 

@@ -26,9 +26,9 @@ from benchmarks.common import (
 )
 from wrivinder.geodesy import LocalFrame
 from wrivinder.ground_truth import scene_ground_truth
-from wrivinder.metric.scale import camera_height_prior, scale_from_camera_heights
+from wrivinder.scale import camera_height_prior, scale_from_camera_heights
 from wrivinder.satellite import load_satellite
-from wrivinder.splat.views import camera_poses, sparse_points
+from wrivinder.sfm.model import camera_poses, sparse_points
 from wrivinder.world2model import camera_centres, world2model
 from wrivinder.zenith.frame import ZenithFrame
 from wrivinder.zenith.vertical import camera_up_prior, find_vertical

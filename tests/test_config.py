@@ -83,3 +83,22 @@ def test_lists_become_tuples_and_mono_depth_needs_its_weights(config):
     with pytest.raises(ValueError, match="metric.depth_weights"):
         workflow_settings({**config, "metric": {"backend": "mono_depth"}})
     assert mono_depth_enabled(workflow_settings({**config, "metric": {"backend": "mono_depth", "depth_weights": "/w"}}))
+
+
+def test_every_backend_the_schema_offers_is_in_its_stage_s_registry():
+    from wrivinder.dtm.stage import BACKENDS as DTM
+    from wrivinder.geolocate.fine import BACKENDS as FINE
+    from wrivinder.geolocate.fine import FALLBACKS
+    from wrivinder.metric.footprint import BACKENDS as METRIC
+    from wrivinder.sfm.reconstruct import MAPPERS
+    from wrivinder.zenith.segment import BACKENDS as SEGMENTATION
+
+    stages = SCHEMA["properties"]
+    fine = stages["geolocate"]["properties"]["fine"]["properties"]
+    choices = {"dtm.backend": (stages["dtm"]["properties"]["backend"], DTM),
+               "geolocate.fine.backend": (fine["backend"], FINE), "geolocate.fine.fallback": (fine["fallback"], FALLBACKS),
+               "metric.backend": (stages["metric"]["properties"]["backend"], METRIC),
+               "zenith.segmentation.backend": (stages["zenith"]["properties"]["segmentation"]["properties"]["backend"],
+                                               SEGMENTATION),
+               "sfm.mapper": (stages["sfm"]["properties"]["mapper"], tuple(MAPPERS))}
+    assert {k: sorted(s["enum"]) for k, (s, _) in choices.items()} == {k: sorted(r) for k, (_, r) in choices.items()}

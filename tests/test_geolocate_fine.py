@@ -3,16 +3,12 @@ known placement and degraded the way a splat render differs from a satellite (bl
 response, a shadow band, noise, coverage holes)."""
 
 import logging
-from pathlib import Path
 
 import cv2
 import numpy as np
 import pytest
-import yaml
 
 from wrivinder.geolocate.fine import (
-    BACKENDS,
-    FALLBACKS,
     refine_placement,
     satellite_patch,
 )
@@ -272,11 +268,3 @@ def test_the_tiles_masked_ground_is_left_out_of_the_score(pair):
     _, valid_half = warp_satellite(masked, TRUTH, side)
     assert valid_all.all() and 0.3 < valid_half.mean() < 0.7
     assert score_placement(side, masked, TRUTH)["pixels"] < 0.7 * score_placement(side, tile, TRUTH)["pixels"]
-
-
-def test_the_schema_names_the_registrys_backends():
-    """config.schema.yaml's fine.backend and fine.fallback enums are the registry's names."""
-    schema = yaml.safe_load((Path(__file__).resolve().parents[1] / "schemas/config.schema.yaml").read_text())
-    fine = schema["properties"]["geolocate"]["properties"]["fine"]["properties"]
-    assert fine["backend"]["enum"] == list(BACKENDS)
-    assert fine["fallback"]["enum"] == list(FALLBACKS)

@@ -13,8 +13,8 @@ from wrivinder.config import mono_depth_enabled, segmentation_needs_photos, work
 from wrivinder.errors import InputError
 from wrivinder.metric.depth import DepthEstimator, depth_pairs
 from wrivinder.metric.footprint import estimate_scale
-from wrivinder.metric.scale import scale_from_depth_pairs
-from wrivinder.splat.views import image_observations, sparse_points
+from wrivinder.scale import scale_from_depth_pairs
+from wrivinder.sfm.model import image_observations, sparse_points
 from wrivinder.zenith import stage
 from wrivinder.zenith.segment import (GroundLabels, Segmenter, ground_label_ids, label_points, majority_vote,
                                       normalise_label, segment_ground)

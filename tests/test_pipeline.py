@@ -37,7 +37,7 @@ def pose_errors_deg(results: Path, scene: Path) -> tuple[float, float, float]:
 
 def zenith_geo_error_m(results: Path, scene: Path) -> float:
     """Mean distance (m) between where zenith_geo.tif puts its covered pixels and where the
-    ground truth puts them (SfM cameras fitted to cameras_gt.csv: wrivinder.truth)."""
+    ground truth puts them (SfM cameras fitted to cameras_gt.csv: wrivinder.true_placement)."""
     import numpy as np
     import pandas as pd
     import pycolmap
@@ -45,7 +45,7 @@ def zenith_geo_error_m(results: Path, scene: Path) -> float:
 
     from wrivinder.placement import Placement
     from wrivinder.satellite import inspect_satellite
-    from wrivinder.truth import true_placement
+    from wrivinder.true_placement import true_placement
     from wrivinder.world2model import camera_centres
     from wrivinder.zenith.frame import ZenithFrame
 

@@ -131,8 +131,8 @@ def _chroma_ncc_at_truth(rgba, sat_rgb, truth):
 def test_tiny_scene_mosaic_matches_the_tile_where_the_truth_puts_it(tiny_splat, tiny_scene, tmp_path):
     from wrivinder.satellite import load_satellite
     from wrivinder.scene import load_ground_truth
-    from wrivinder.splat.views import load_reconstruction
-    from wrivinder.truth import true_placement
+    from wrivinder.sfm.model import load_reconstruction
+    from wrivinder.true_placement import true_placement
     from wrivinder.world2model import camera_centres
     from wrivinder.zenith.ortho import run_ortho
     from wrivinder.zenith.png import read_rgba_png

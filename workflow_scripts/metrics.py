@@ -2,7 +2,7 @@
 from wrivinder.logs import logging_to
 
 with logging_to(snakemake.log[0]):
-    from wrivinder.metrics import run_metrics
+    from wrivinder.evaluation import run_metrics
     from wrivinder.typed_settings import build
     from wrivinder.world2model_settings import World2ModelSettings
 

@@ -15,7 +15,7 @@ import pandas as pd
 
 from .geodesy import geodesic_distance_m
 from .io import atomic_path, read_json
-from .metrics import load_predictions, load_scene_ground_truth
+from .evaluation import load_predictions, load_scene_ground_truth
 from .placement import Placement
 from .satellite import Satellite, load_satellite
 

@@ -34,23 +34,37 @@ def heatmap_stride(sat_shape, maps: int, settings: DtmSettings) -> int:
     return max(settings.heatmap_stride_px, int(np.ceil(np.sqrt(sat_shape[0] * sat_shape[1] / cells))))
 
 
+def _ncc_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress,
+              tile_valid=None):
+    """Every map kept, or where the maps would pass ``max_score_mb``, reduced as they come."""
+    volume_mb = len(rotations) * len(factors) * (tile.shape[0] + 1) * (tile.shape[1] + 1) * 4 / 2 ** 20
+    if volume_mb > settings.max_score_mb:
+        log.info("dtm: %.0f MB of score maps; reduced as they are computed (max_score_mb %d)", volume_mb,
+                 settings.max_score_mb)
+        return ncc_reduced_search(tile, rgba, base_scale, rotations, factors, pooler, inside, settings.backend,
+                                  progress, tile_valid), {"reduced_search": True}
+    return ncc_score_maps(tile, rgba, base_scale, rotations, factors, settings.backend, progress,
+                          tile_valid=tile_valid), {}
+
+
+def _learned_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress,
+                  tile_valid=None):
+    from .matcher import dtm_score_maps  # torch only when the learned matcher runs
+    return dtm_score_maps(tile, rgba, base_scale, rotations, factors, settings, progress)
+
+
+# dtm.backend -> how the score maps are made: an NCC channel set (ncc.MODES), or the learned
+# Deep Template Matcher (the paper's)
+SCORERS = {**dict.fromkeys(MODES, _ncc_maps), "dtm": _learned_maps}
+BACKENDS = tuple(SCORERS)
+
+
 def score_maps(tile, rgba, base_scale, rotations, factors, pooler, inside, settings: DtmSettings, progress,
                tile_valid=None):
-    """Every map kept, or for an NCC search whose maps would pass ``max_score_mb``, reduced as they come."""
-    backend = settings.backend
-    if backend in MODES:
-        volume_mb = len(rotations) * len(factors) * (tile.shape[0] + 1) * (tile.shape[1] + 1) * 4 / 2 ** 20
-        if volume_mb > settings.max_score_mb:
-            log.info("dtm: %.0f MB of score maps; reduced as they are computed (max_score_mb %d)", volume_mb,
-                     settings.max_score_mb)
-            return ncc_reduced_search(tile, rgba, base_scale, rotations, factors, pooler, inside, backend,
-                                      progress, tile_valid), {"reduced_search": True}
-        return ncc_score_maps(tile, rgba, base_scale, rotations, factors, backend, progress,
-                              tile_valid=tile_valid), {}
-    if backend == "dtm":
-        from .matcher import dtm_score_maps  # torch only when the learned matcher runs
-        return dtm_score_maps(tile, rgba, base_scale, rotations, factors, settings, progress)
-    raise ValueError(f"unknown dtm backend {backend!r}")
+    if settings.backend not in SCORERS:
+        raise ValueError(f"dtm.backend must be one of {BACKENDS}, got {settings.backend!r}")
+    return SCORERS[settings.backend](tile, rgba, base_scale, rotations, factors, pooler, inside, settings, progress,
+                                     tile_valid)
 
 
 def locate(sat_rgb, grid, rgba, sat_per_zen: float, sat_gsd_m: float, settings: DtmSettings, sat_valid=None):

@@ -33,7 +33,7 @@ import pandas as pd
 from ..errors import InputError
 from ..geodesy import geodesic_distance_m
 from ..io import read_json, write_json
-from ..metrics import load_predictions
+from ..evaluation import load_predictions
 from .cameras import PER_CAMERA_COLUMNS, POSE_COLUMNS, write_cameras_csv, write_cameras_geojson
 from .settings import MergeSettings
 

@@ -4,7 +4,7 @@ A local transformers depth checkpoint (``AutoModelForDepthEstimation``: Depth An
 *Metric*, ZoeDepth, GLPN, DPT heads trained for metric depth; DepthPro too where torchvision
 is installed) predicts metres per pixel of each registered photo; its values at the SfM
 points' observations are paired with their SfM depths z = e3 . (R X + t), and
-:func:`~wrivinder.metric.scale.scale_from_depth_pairs` turns the pairs into the scale."""
+:func:`~wrivinder.scale.scale_from_depth_pairs` turns the pairs into the scale."""
 
 import inspect
 import logging
@@ -16,7 +16,7 @@ import torch
 from ..checkpoints import load_checkpoint, read_rgb, require_transformers
 from ..errors import InputError
 from .settings import MetricSettings
-from .scale import ScaleEstimate, scale_from_depth_pairs
+from ..scale import ScaleEstimate, scale_from_depth_pairs
 
 log = logging.getLogger(__name__)
 
@@ -75,7 +75,7 @@ def scale_from_mono_depth(sparse_dir, images_dir, settings: MetricSettings) -> S
         raise ValueError("metric.backend mono_depth needs metric.depth_weights (a local checkpoint folder)")
     if sparse_dir is None or images_dir is None:
         raise ValueError("metric.backend mono_depth needs the SfM model and the photos")
-    from ..splat.views import image_observations, load_reconstruction, sparse_points
+    from ..sfm.model import image_observations, load_reconstruction, sparse_points
 
     rec = load_reconstruction(sparse_dir)
     xyz, _ = sparse_points(rec)

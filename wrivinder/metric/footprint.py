@@ -13,12 +13,9 @@ from ..io import read_json, write_json
 from ..satellite import read_tile_grid
 from ..zenith.frame import ZenithFrame
 from .settings import MetricSettings
-from .scale import camera_height_prior, scale_from_camera_heights, scale_from_known
+from ..scale import camera_height_prior, scale_from_camera_heights, scale_from_known
 
 log = logging.getLogger(__name__)
-
-
-BACKENDS = ("camera_height", "known", "mono_depth")
 
 
 def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
@@ -28,22 +25,36 @@ def sat_per_zenith_px(footprint: dict, zenith_size, path) -> float:
     return float(np.mean([footprint["W_px"] / zenith_size[0], footprint["H_px"] / zenith_size[1]]))
 
 
-def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None, scene_json=None):
-    """The configured backend's scale; ``mono_depth`` also reads the SfM model and photos."""
-    if settings.backend not in BACKENDS:
-        raise ValueError(f"metric.backend must be one of {BACKENDS}, got {settings.backend!r}")
-    if settings.backend == "known":
-        return scale_from_known(settings.known_metres_per_unit)
-    if settings.backend == "mono_depth":
-        from .depth import scale_from_mono_depth  # transformers only here
+def _known_scale(zenith, settings: MetricSettings, sparse_dir, images_dir, scene_json):
+    return scale_from_known(settings.known_metres_per_unit)
 
-        return scale_from_mono_depth(sparse_dir, images_dir, settings)
+
+def _mono_depth_scale(zenith, settings: MetricSettings, sparse_dir, images_dir, scene_json):
+    from .depth import scale_from_mono_depth  # transformers only here
+
+    return scale_from_mono_depth(sparse_dir, images_dir, settings)
+
+
+def _camera_height_scale(zenith, settings: MetricSettings, sparse_dir, images_dir, scene_json):
     heights = np.asarray(zenith["camera_heights_units"], float)
     prior_m, source = camera_height_prior(settings.camera_height_m, scene_json)
     log.info("metric: cameras %.2f m above the ground (%s)", prior_m, source)
     estimate = scale_from_camera_heights(heights, prior_m, settings.height_tolerance)
     estimate.details = {"camera_height_m": prior_m, "camera_height_source": source}
     return estimate
+
+
+# metric.backend -> its scale: the camera-height prior (the default), a known scale, or
+# monocular metric depth (local weights; it also reads the SfM model and photos)
+SCALERS = {"camera_height": _camera_height_scale, "known": _known_scale, "mono_depth": _mono_depth_scale}
+BACKENDS = tuple(SCALERS)
+
+
+def estimate_scale(zenith: dict, settings: MetricSettings, sparse_dir=None, images_dir=None, scene_json=None):
+    """The configured backend's scale of the model, in metres per unit."""
+    if settings.backend not in SCALERS:
+        raise ValueError(f"metric.backend must be one of {BACKENDS}, got {settings.backend!r}")
+    return SCALERS[settings.backend](zenith, settings, sparse_dir, images_dir, scene_json)
 
 
 def coverage_box(alpha: np.ndarray, threshold: float = 0.5):

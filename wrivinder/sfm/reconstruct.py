@@ -16,22 +16,21 @@ from ..progress import Progress
 from ..scene import check_images
 from .features import extract
 from .matching import MatchReport, match_scene, verified_pairs
-from .models import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
+from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
 from .upright import upright_folder
 
 log = logging.getLogger(__name__)
 
 
-def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
-    """Every model the mapper finds (id -> Reconstruction), written under ``work/models``."""
-    out = work / "models"
-    out.mkdir()
-    if settings.mapper == "global":
-        options = pycolmap.GlobalPipelineOptions()
-        options.num_threads = settings.threads
-        options.random_seed = settings.seed
-        return pycolmap.global_mapping(database, images_dir, out, options)
+def _global_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
+    options = pycolmap.GlobalPipelineOptions()
+    options.num_threads = settings.threads
+    options.random_seed = settings.seed
+    return pycolmap.global_mapping(database, images_dir, out, options)
+
+
+def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
     options = pycolmap.IncrementalPipelineOptions()
     options.num_threads = settings.threads
     options.random_seed = settings.seed
@@ -43,6 +42,18 @@ def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
     options.triangulation.random_seed = settings.seed
     options.triangulation.ignore_two_view_tracks = not settings.two_view_tracks
     return pycolmap.incremental_mapping(database, images_dir, out, options)
+
+
+MAPPERS = {"incremental": _incremental_mapping, "global": _global_mapping}  # sfm.mapper -> pycolmap's mapper
+
+
+def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
+    """Every model the mapper finds (id -> Reconstruction), written under ``work/models``."""
+    if settings.mapper not in MAPPERS:
+        raise ValueError(f"sfm.mapper must be one of {tuple(MAPPERS)}, got {settings.mapper!r}")
+    out = work / "models"
+    out.mkdir()
+    return MAPPERS[settings.mapper](database, images_dir, out, settings)
 
 
 def model_summary(rec: pycolmap.Reconstruction) -> dict:

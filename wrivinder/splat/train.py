@@ -25,7 +25,8 @@ from .rasterize import rasterize
 from .sh import num_coeffs, rgb_to_sh0, sh_to_rgb
 from .settings import SplatSettings
 from .strategy import DensifyStrategy
-from .views import load_reconstruction, load_views, sparse_points
+from ..sfm.model import load_reconstruction, sparse_points
+from .views import load_views
 
 log = logging.getLogger(__name__)
 

@@ -27,7 +27,7 @@ from ..errors import InputError
 from ..io import read_json, write_json
 from ..splat.ply import GaussianCloud, read_ply
 from ..splat.rasterize import Camera, rasterize
-from ..splat.views import load_reconstruction, sparse_points
+from ..sfm.model import load_reconstruction, sparse_points
 from .frame import ZenithFrame
 from .png import write_rgba_png
 from .settings import OrthoSettings

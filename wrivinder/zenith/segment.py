@@ -107,6 +107,9 @@ def label_points(observations, images_dir, segment, n_points: int, downscale: fl
     return labels, share, len(point_rows)
 
 
+BACKENDS = ("geometric", "learned")  # zenith.segmentation.backend: the plane below the cameras, or a local model
+
+
 @dataclass
 class GroundLabels:
     """What the segmentation backend says about the SfM points."""
@@ -119,8 +122,8 @@ def segment_ground(settings: SegmentationSettings, rec, images_dir, n_points: in
     """Run the configured backend. ``learned`` without weights falls back to geometric (logged
     and reported); weights that cannot be loaded raise InputError."""
     report = {"requested": settings.backend, "weights": settings.weights}
-    if settings.backend not in ("geometric", "learned"):
-        raise ValueError(f"zenith.segmentation.backend must be geometric or learned, got {settings.backend!r}")
+    if settings.backend not in BACKENDS:
+        raise ValueError(f"zenith.segmentation.backend must be one of {BACKENDS}, got {settings.backend!r}")
     if settings.backend == "geometric":
         reason = "zenith.segmentation.backend is geometric (no learned model)"
         log.info("zenith: geometric ground: %s", reason)
@@ -132,7 +135,7 @@ def segment_ground(settings: SegmentationSettings, rec, images_dir, n_points: in
         return GroundLabels("geometric", None, {**report, "backend": "geometric", "reason": reason})
     if images_dir is None:
         raise ValueError("learned ground segmentation needs the photos (images_dir)")
-    from ..splat.views import image_observations
+    from ..sfm.model import image_observations
 
     t0 = time.perf_counter()
     segmenter = Segmenter(settings.weights)

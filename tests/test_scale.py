@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from wrivinder.metric.scale import scale_from_camera_heights, scale_from_known
+from wrivinder.scale import scale_from_camera_heights, scale_from_known
 
 
 def test_camera_height_prior_with_outliers():
@@ -26,7 +26,7 @@ def test_known_scale_and_distance():
 def test_the_scenes_camera_height_comes_before_configs(tmp_path):
     from wrivinder.io import write_json
     from wrivinder.metric.footprint import estimate_scale
-    from wrivinder.metric.scale import camera_height_prior
+    from wrivinder.scale import camera_height_prior
     from wrivinder.metric.settings import MetricSettings
 
     zenith = {"camera_heights_units": [2.0, 2.1, 1.9, 2.0]}

@@ -1,12 +1,15 @@
-"""Model units -> metres. Backends: the camera-height prior (default, no weights), a
-user-given scale or known distance, and monocular metric depth (only with local weights)."""
+"""Model units -> metres: the camera-height prior (default, no weights) and a user-given scale
+or known distance (monocular metric depth, which needs local weights, is ``metric.depth``).
+
+The zenith stage uses it for a provisional scale (its pixel size), the metric stage for the
+footprint: it sits beside both, so neither stage imports the other."""
 
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..io import read_json
+from .io import read_json
 
 
 @dataclass

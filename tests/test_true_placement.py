@@ -5,7 +5,7 @@ from rasterio.transform import from_origin
 
 from wrivinder.geodesy import GeoGrid, LocalFrame, utm_crs
 from wrivinder.placement import wrap_degrees
-from wrivinder.truth import true_placement
+from wrivinder.true_placement import true_placement
 from wrivinder.zenith.frame import ZenithFrame
 
 
