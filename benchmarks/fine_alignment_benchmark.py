@@ -43,13 +43,13 @@ import numpy as np
 from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
 from benchmarks.dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG
 from wrivinder.config import WorkflowSettings
-from wrivinder.geolocate.stage import run_geolocate
-from wrivinder.io import read_json, write_json
 from wrivinder.evaluation import (
     geolocation_errors,
     load_predictions,
     load_scene_ground_truth,
 )
+from wrivinder.geolocate.stage import run_geolocate
+from wrivinder.io import read_json, write_json
 from wrivinder.placement import Placement, placement_error, wrap_degrees
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth

@@ -36,10 +36,10 @@ from benchmarks.common import append_record, git_commit, machine, scene_dir, set
 from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.stage import run_dtm
 from wrivinder.errors import InputError, StageError
+from wrivinder.evaluation import geolocation_errors, load_predictions
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.io import read_json, write_json
 from wrivinder.metric.footprint import in_tile_pixels
-from wrivinder.evaluation import geolocation_errors, load_predictions
 from wrivinder.satellite import read_tile_grid
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction

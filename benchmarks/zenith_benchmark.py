@@ -26,8 +26,8 @@ from benchmarks.common import (
 )
 from wrivinder.geodesy import LocalFrame
 from wrivinder.ground_truth import scene_ground_truth
-from wrivinder.scale import camera_height_prior, scale_from_camera_heights
 from wrivinder.satellite import load_satellite
+from wrivinder.scale import camera_height_prior, scale_from_camera_heights
 from wrivinder.sfm.model import camera_poses, sparse_points
 from wrivinder.world2model import camera_centres, world2model
 from wrivinder.zenith.frame import ZenithFrame

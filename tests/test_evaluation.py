@@ -7,9 +7,9 @@ import pandas as pd
 import pytest
 from helpers import reconstruction_with_centres
 
+from wrivinder.evaluation import geolocation_errors, percentile67, run_metrics, scene_metrics, stage_seconds
 from wrivinder.geodesy import LocalFrame
 from wrivinder.io import read_json, write_json
-from wrivinder.evaluation import geolocation_errors, percentile67, run_metrics, scene_metrics, stage_seconds
 from wrivinder.world2model_settings import World2ModelSettings
 
 LAT0, LON0, ALT0 = 39.1615, -76.8975, 60.0

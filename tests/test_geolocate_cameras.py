@@ -9,8 +9,16 @@ from scipy.spatial.transform import Rotation
 
 from wrivinder.errors import StageError
 from wrivinder.geodesy import LocalFrame, geodesic_distance_m
-from wrivinder.geolocate.cameras import (POSE_COLUMNS, camera_angles, cameras_geojson, cameras_to_wgs84,
-                                         fit_model_to_world, residual_stats, write_cameras_csv, write_cameras_geojson)
+from wrivinder.geolocate.cameras import (
+    POSE_COLUMNS,
+    camera_angles,
+    cameras_geojson,
+    cameras_to_wgs84,
+    fit_model_to_world,
+    residual_stats,
+    write_cameras_csv,
+    write_cameras_geojson,
+)
 from wrivinder.geolocate.correspond import Correspondences
 
 FRAME = LocalFrame(47.3769, 8.5417, 410.0)

@@ -7,8 +7,14 @@ from pyproj import CRS, Geod, Transformer
 from rasterio.transform import from_origin
 
 from wrivinder.geodesy import GeoGrid, utm_crs
-from wrivinder.geolocate.correspond import (covered_grid, ground_correspondences, metres_per_model_unit,
-                                            placement_frame, satellite_to_local, sfm_correspondences)
+from wrivinder.geolocate.correspond import (
+    covered_grid,
+    ground_correspondences,
+    metres_per_model_unit,
+    placement_frame,
+    satellite_to_local,
+    sfm_correspondences,
+)
 from wrivinder.placement import Placement
 from wrivinder.zenith.frame import ZenithFrame
 

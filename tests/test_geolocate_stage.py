@@ -7,8 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 import rasterio
-from rasterio.transform import from_origin
 from helpers import reconstruction_with_centres
+from rasterio.transform import from_origin
 from scipy.spatial.transform import Rotation
 
 from wrivinder.errors import InputError

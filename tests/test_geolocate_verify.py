@@ -3,8 +3,14 @@ inside the searched range make it placed; anything else leaves it ambiguous."""
 
 from wrivinder.geolocate.fine import FineResult
 from wrivinder.geolocate.settings import VerdictSettings
-from wrivinder.geolocate.verify import (Candidate, candidates_from_dtm, candidates_from_scale_checks,
-                                        cross_candidates, disputed_scales, judge)
+from wrivinder.geolocate.verify import (
+    Candidate,
+    candidates_from_dtm,
+    candidates_from_scale_checks,
+    cross_candidates,
+    disputed_scales,
+    judge,
+)
 from wrivinder.placement import Placement
 
 GSD = 0.5

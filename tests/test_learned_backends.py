@@ -7,18 +7,25 @@ import numpy as np
 import pycolmap
 import pytest
 import torch
-
 from test_zenith_vertical import _angle, _world
+
 from wrivinder.config import mono_depth_enabled, segmentation_needs_photos, workflow_settings
 from wrivinder.errors import InputError
 from wrivinder.metric.depth import DepthEstimator, depth_pairs
 from wrivinder.metric.footprint import estimate_scale
+from wrivinder.metric.settings import MetricSettings
 from wrivinder.scale import scale_from_depth_pairs
 from wrivinder.sfm.model import image_observations, sparse_points
 from wrivinder.zenith import stage
-from wrivinder.zenith.segment import (GroundLabels, Segmenter, ground_label_ids, label_points, majority_vote,
-                                      normalise_label, segment_ground)
-from wrivinder.metric.settings import MetricSettings
+from wrivinder.zenith.segment import (
+    GroundLabels,
+    Segmenter,
+    ground_label_ids,
+    label_points,
+    majority_vote,
+    normalise_label,
+    segment_ground,
+)
 from wrivinder.zenith.settings import SegmentationSettings, ZenithSettings
 from wrivinder.zenith.vertical import find_vertical
 
@@ -171,8 +178,12 @@ def test_tiny_segformer_loads_from_disk_and_labels_the_points(tmp_path):
 
 def test_tiny_mask2former_loads_through_universal_segmentation(tmp_path):
     pytest.importorskip("transformers")
-    from transformers import (Mask2FormerConfig, Mask2FormerForUniversalSegmentation, Mask2FormerImageProcessor,
-                              SwinConfig)
+    from transformers import (
+        Mask2FormerConfig,
+        Mask2FormerForUniversalSegmentation,
+        Mask2FormerImageProcessor,
+        SwinConfig,
+    )
 
     torch.manual_seed(0)
     backbone = SwinConfig(image_size=64, patch_size=4, embed_dim=8, depths=[1, 1, 1, 1], num_heads=[1, 1, 1, 1],

@@ -9,7 +9,7 @@ import rasterio
 from pyproj import Transformer
 from rasterio.transform import Affine
 
-from wrivinder.geodesy import GeoGrid, LocalFrame, WGS84, utm_crs
+from wrivinder.geodesy import WGS84, GeoGrid, LocalFrame, utm_crs
 from wrivinder.io import write_json
 from wrivinder.overlay import crop_box, draw_overlay, run_overlay
 from wrivinder.placement import Placement

@@ -26,8 +26,8 @@ def test_known_scale_and_distance():
 def test_the_scenes_camera_height_comes_before_configs(tmp_path):
     from wrivinder.io import write_json
     from wrivinder.metric.footprint import estimate_scale
-    from wrivinder.scale import camera_height_prior
     from wrivinder.metric.settings import MetricSettings
+    from wrivinder.scale import camera_height_prior
 
     zenith = {"camera_heights_units": [2.0, 2.1, 1.9, 2.0]}
     assert camera_height_prior(1.65) == (1.65, "config metric.camera_height_m")

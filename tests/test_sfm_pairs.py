@@ -1,7 +1,13 @@
 import numpy as np
 
-from wrivinder.sfm.pairs import (exhaustive_pairs, names_look_sequential, retrieval_pairs, sequential_pairs,
-                                 two_hop_pairs, unique_pairs)
+from wrivinder.sfm.pairs import (
+    exhaustive_pairs,
+    names_look_sequential,
+    retrieval_pairs,
+    sequential_pairs,
+    two_hop_pairs,
+    unique_pairs,
+)
 
 
 def test_exhaustive_and_unique():

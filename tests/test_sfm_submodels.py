@@ -4,10 +4,15 @@ verified photo pairs that link models (read back from the SfM database)."""
 import pycolmap
 from helpers import reconstruction_with_centres
 
-from wrivinder.sfm.submodels import (MAX_PAIRS_PER_MODEL_PAIR, cross_model_pairs, model_image_names, models_to_geolocate,
-                                  write_submodels)
 from wrivinder.sfm.reconstruct import reconstruct
 from wrivinder.sfm.settings import SfmSettings
+from wrivinder.sfm.submodels import (
+    MAX_PAIRS_PER_MODEL_PAIR,
+    cross_model_pairs,
+    model_image_names,
+    models_to_geolocate,
+    write_submodels,
+)
 
 
 def _model(names):

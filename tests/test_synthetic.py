@@ -10,8 +10,8 @@ from wrivinder.geodesy import LocalFrame
 from wrivinder.io import read_json
 from wrivinder.satellite import load_satellite
 from wrivinder.synthetic.make_scene import make_scene
-from wrivinder.synthetic.settings import SyntheticSettings
 from wrivinder.synthetic.plan import plan_world
+from wrivinder.synthetic.settings import SyntheticSettings
 
 
 def _truth(scene):

@@ -6,8 +6,8 @@ import pandas as pd
 import pycolmap
 
 from wrivinder.metric.footprint import run_metric
-from wrivinder.world2model import camera_centres, world2model
 from wrivinder.metric.settings import MetricSettings
+from wrivinder.world2model import camera_centres, world2model
 from wrivinder.zenith.settings import ZenithSettings
 from wrivinder.zenith.stage import run_zenith
 

@@ -13,9 +13,9 @@ import cv2
 import numpy as np
 import pandas as pd
 
+from .evaluation import load_predictions, load_scene_ground_truth
 from .geodesy import geodesic_distance_m
 from .io import atomic_path, read_json
-from .evaluation import load_predictions, load_scene_ground_truth
 from .placement import Placement
 from .satellite import Satellite, load_satellite
 

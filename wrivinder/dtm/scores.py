@@ -6,8 +6,8 @@ can score any placement near a grid centre (NCC) passes that as ``rescore``, so 
 be refined between the grid's angles and scales. A prior region (a known rough position)
 masks the candidates outside it."""
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

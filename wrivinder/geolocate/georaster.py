@@ -5,7 +5,8 @@ import cv2
 import numpy as np
 import rasterio
 from rasterio.enums import ColorInterp
-from rasterio.windows import Window, transform as window_transform
+from rasterio.windows import Window
+from rasterio.windows import transform as window_transform
 
 from ..geodesy import GeoGrid
 from ..io import atomic_path

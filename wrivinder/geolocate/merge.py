@@ -31,9 +31,9 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from ..evaluation import load_predictions
 from ..geodesy import geodesic_distance_m
 from ..io import read_json, write_json
-from ..evaluation import load_predictions
 from .cameras import PER_CAMERA_COLUMNS, POSE_COLUMNS, write_cameras_csv, write_cameras_geojson
 from .settings import MergeSettings
 

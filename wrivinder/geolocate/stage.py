@@ -17,8 +17,8 @@ from ..io import read_json, write_json
 from ..metric.footprint import sat_per_zenith_px
 from ..placement import Placement
 from ..satellite import load_satellite
-from ..splat.ply import read_ply
 from ..sfm.model import load_reconstruction, sparse_points
+from ..splat.ply import read_ply
 from ..world2model import camera_centres, camera_rotations
 from ..zenith.frame import ZenithFrame
 from ..zenith.png import read_rgba_png

@@ -15,8 +15,8 @@ import torch
 
 from ..checkpoints import load_checkpoint, read_rgb, require_transformers
 from ..errors import InputError
-from .settings import MetricSettings
 from ..scale import ScaleEstimate, scale_from_depth_pairs
+from .settings import MetricSettings
 
 log = logging.getLogger(__name__)
 

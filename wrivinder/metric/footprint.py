@@ -11,9 +11,9 @@ import numpy as np
 from ..errors import InputError
 from ..io import read_json, write_json
 from ..satellite import read_tile_grid
+from ..scale import camera_height_prior, scale_from_camera_heights, scale_from_known
 from ..zenith.frame import ZenithFrame
 from .settings import MetricSettings
-from ..scale import camera_height_prior, scale_from_camera_heights, scale_from_known
 
 log = logging.getLogger(__name__)
 

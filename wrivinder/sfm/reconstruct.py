@@ -16,8 +16,8 @@ from ..progress import Progress
 from ..scene import check_images
 from .features import extract
 from .matching import MatchReport, match_scene, verified_pairs
-from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .settings import SfmSettings
+from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .upright import upright_folder
 
 log = logging.getLogger(__name__)

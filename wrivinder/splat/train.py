@@ -19,13 +19,13 @@ from scipy.spatial import cKDTree
 from ..errors import StageError
 from ..io import write_json
 from ..progress import Progress
+from ..sfm.model import load_reconstruction, sparse_points
 from .losses import psnr, ssim, training_loss
 from .ply import GaussianCloud, write_ply
 from .rasterize import rasterize
-from .sh import num_coeffs, rgb_to_sh0, sh_to_rgb
 from .settings import SplatSettings
+from .sh import num_coeffs, rgb_to_sh0, sh_to_rgb
 from .strategy import DensifyStrategy
-from ..sfm.model import load_reconstruction, sparse_points
 from .views import load_views
 
 log = logging.getLogger(__name__)

@@ -8,6 +8,8 @@ import numpy as np
 import pycolmap
 import torch
 
+from ..errors import InputError
+
 from .rasterize import Camera
 
 

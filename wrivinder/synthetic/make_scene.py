@@ -15,8 +15,8 @@ from ..io import atomic_dir, write_json
 from .cameras import PinholeCamera, image_density_poses, reconstructed_area_poses
 from .plan import plan_world
 from .render import Lighting, World, sky_gradient, to_srgb8
-from .settings import SyntheticSettings
 from .satellite import SatelliteLook, render_tile, tile_crs, tile_grid, write_geotiff
+from .settings import SyntheticSettings
 
 log = logging.getLogger(__name__)
 KINDS = {"image_density": "Image Density", "reconstructed_area": "Reconstructed Area"}

@@ -5,8 +5,20 @@ from dataclasses import dataclass
 import numpy as np
 import open3d as o3d
 
-from .geometry import CAR, CROWN, FACADE, FACADE_TEXEL_M, GROUND, ROOF, ROOF_BOX, ROOF_TEXEL_M, TRUNK, \
-    build_geometry, facade_texture, roof_texture
+from .geometry import (
+    CAR,
+    CROWN,
+    FACADE,
+    FACADE_TEXEL_M,
+    GROUND,
+    ROOF,
+    ROOF_BOX,
+    ROOF_TEXEL_M,
+    TRUNK,
+    build_geometry,
+    facade_texture,
+    roof_texture,
+)
 from .paint import paint_ground
 from .plan import WorldPlan
 from .textures import DetailField, MipTexture

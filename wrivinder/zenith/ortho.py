@@ -25,9 +25,9 @@ import torch
 
 from ..errors import InputError
 from ..io import read_json, write_json
+from ..sfm.model import load_reconstruction, sparse_points
 from ..splat.ply import GaussianCloud, read_ply
 from ..splat.rasterize import Camera, rasterize
-from ..sfm.model import load_reconstruction, sparse_points
 from .frame import ZenithFrame
 from .png import write_rgba_png
 from .settings import OrthoSettings

@@ -11,12 +11,12 @@ import numpy as np
 import torch
 
 from ..io import write_json
-from ..scale import camera_height_prior, scale_from_camera_heights
 from ..satellite import read_tile_grid
+from ..scale import camera_height_prior, scale_from_camera_heights
+from ..sfm.model import camera_poses, load_reconstruction, sparse_points
 from ..splat.ply import read_ply
 from ..splat.rasterize import Camera, rasterize
 from ..splat.sh import sh_to_rgb
-from ..sfm.model import camera_poses, load_reconstruction, sparse_points
 from .frame import make_frame, near_cameras, seen_ground_mask
 from .png import write_rgba_png
 from .segment import segment_ground

@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
 # the camera centres span a plane (not a line) whose thickness is this small a share of it
 MAX_PLANE_RATIO = 0.01
 MIN_SPREAD_RATIO = 0.01
