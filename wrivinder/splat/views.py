@@ -9,7 +9,6 @@ import pycolmap
 import torch
 
 from ..errors import InputError
-
 from .rasterize import Camera
 
 
