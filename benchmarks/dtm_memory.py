@@ -63,7 +63,8 @@ def main():
     peak_gib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2 ** 20
     record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "tile_px": n, "gsd_m": args.gsd,
               "render_px": side, "rotations": args.rotations, "scales": args.scales,
-              "max_score_mb": args.max_score_mb, "reduced_search": bool(info.get("reduced_search")), "heatmap_stride_px": info["heatmap_stride_px"],
+              "max_score_mb": args.max_score_mb, "reduced_search": bool(info.get("reduced_search")),
+              "heatmap_stride_px": info["heatmap_stride_px"],
               "peak_rss_gib": peak_gib, "rss_before_search_gib": before, "seconds": seconds, "machine": machine()}
     print(json.dumps(record))
     append_record("dtm_memory.jsonl", record, args.out)

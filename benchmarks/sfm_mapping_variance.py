@@ -85,12 +85,13 @@ def main():
             runs.append({"seed": seed, "registered": best.num_reg_images(), "world2model_p67_m": w.p67_m,
                          "inliers": w.inliers, "mean_reprojection_error_px": best.compute_mean_reprojection_error()})
             print(f"{args.scene} {matching.method} ({matching.pairs} pairs) seed {seed}: "
-                  f"{best.num_reg_images()}/{len(names)} registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers", flush=True)
+                  f"{best.num_reg_images()}/{len(names)} registered, World2Model {w.p67_m:.3f} m, {w.inliers} inliers",
+                  flush=True)
     command = f"python -m benchmarks.sfm_mapping_variance {args.scene} --runs {args.runs}" + "".join(
         f" --set {item}" for item in args.set or [])
     record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": args.scene, "command": command,
-              "overrides": overrides, "pair_selection": matching.method, "pairs": matching.pairs, "ground_truth": source,
-              "runs": runs, "machine": machine()}
+              "overrides": overrides, "pair_selection": matching.method, "pairs": matching.pairs,
+              "ground_truth": source, "runs": runs, "machine": machine()}
     out = RECORDS / "sfm_variance.jsonl"
     out.parent.mkdir(parents=True, exist_ok=True)
     with out.open("a") as f:

@@ -96,7 +96,8 @@ def test_every_backend_the_schema_offers_is_in_its_stage_s_registry():
     stages = SCHEMA["properties"]
     fine = stages["geolocate"]["properties"]["fine"]["properties"]
     choices = {"dtm.backend": (stages["dtm"]["properties"]["backend"], DTM),
-               "geolocate.fine.backend": (fine["backend"], FINE), "geolocate.fine.fallback": (fine["fallback"], FALLBACKS),
+               "geolocate.fine.backend": (fine["backend"], FINE),
+               "geolocate.fine.fallback": (fine["fallback"], FALLBACKS),
                "metric.backend": (stages["metric"]["properties"]["backend"], METRIC),
                "zenith.segmentation.backend": (stages["zenith"]["properties"]["segmentation"]["properties"]["backend"],
                                                SEGMENTATION),

@@ -13,9 +13,10 @@ from wrivinder.io import read_json, write_json
 from wrivinder.world2model_settings import World2ModelSettings
 
 LAT0, LON0, ALT0 = 39.1615, -76.8975, 60.0
+FRAME = LocalFrame(LAT0, LON0, ALT0)
 
 
-def _cameras(xyz, frame=LocalFrame(LAT0, LON0, ALT0), names=None) -> pd.DataFrame:
+def _cameras(xyz, frame=FRAME, names=None) -> pd.DataFrame:
     lat, lon, alt = frame.to_wgs84(np.asarray(xyz, float))
     names = names or [f"im{i:03d}.png" for i in range(len(lat))]
     return pd.DataFrame({"image": names, "lat": lat, "lon": lon, "alt": alt})

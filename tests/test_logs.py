@@ -23,7 +23,7 @@ def test_bad_input_is_one_line_and_exit_1(tmp_path, capsys):
 def test_other_errors_keep_their_traceback(tmp_path):
     with pytest.raises(ZeroDivisionError):
         with logging_to(tmp_path / "stage.log"):
-            1 / 0
+            _ = 1 / 0
     assert "ZeroDivisionError" in (tmp_path / "stage.log").read_text()
 
 

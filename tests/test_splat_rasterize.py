@@ -53,7 +53,8 @@ def _scene(n=30, seed=0, ortho=False):
 def _reference_rasterize(means, quats, log_scales, logit_op, colors, cam):
     mean2d, conic, depth, radius, valid = project(means, quats, log_scales, cam)
     feats = torch.cat([colors, depth[:, None]], -1)
-    image, alpha = reference_composite(mean2d, conic, torch.sigmoid(logit_op), feats, radius, valid, cam.width, cam.height)
+    image, alpha = reference_composite(mean2d, conic, torch.sigmoid(logit_op), feats, radius, valid, cam.width,
+                                       cam.height)
     return image[..., :3], alpha, image[..., 3] / torch.clamp(alpha, min=1e-6)
 
 
@@ -135,7 +136,7 @@ def test_optimisation_fits_a_target_image():
     colors = torch.full((n, 3), 0.5).requires_grad_(True)
     opt = torch.optim.Adam([{"params": [means], "lr": 0.005}, {"params": [log_scales, quats], "lr": 0.02},
                             {"params": [logit_op, colors], "lr": 0.05}])
-    for step in range(150):
+    for _ in range(150):
         rgb, _, _, _ = rasterize(means, quats, log_scales, logit_op, colors, cam, background=torch.zeros(3))
         loss = torch.nn.functional.mse_loss(rgb, target)
         opt.zero_grad()

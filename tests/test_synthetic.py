@@ -83,10 +83,14 @@ def test_entrance_plaza_differs_from_itself_mirrored_and_turned(seed):
     assert "brick" in kinds and sum(k.startswith("flowers") or k == "lawn" for k in kinds[-6:]) >= 1
     raster = paint_ground(plan, 0.1, rng)
     plaza = next(p.polygon for p in plan.patches if p.kind == "plaza" and np.allclose(p.polygon[:, 0].min(), -11))
-    (x0, y0), (x1, y1) = np.round(raster.to_px(plaza).min(0)).astype(int) + 2, np.round(raster.to_px(plaza).max(0)).astype(int) - 2
+    (x0, y0), (x1, y1) = (np.round(raster.to_px(plaza).min(0)).astype(int) + 2,
+                          np.round(raster.to_px(plaza).max(0)).astype(int) - 2)
     chroma = cv2.cvtColor(raster.image[y0:y1, x0:x1, :3].astype(np.float32) / 255, cv2.COLOR_RGB2Lab)[..., 1:]
     door_col = raster.to_px(plan.entrance_xy)[0] - x0
     assert abs(door_col - chroma.shape[1] / 2) < 3  # the door is at the middle of the plaza's long side
-    mean_gap = lambda other: float(np.abs(chroma - other).mean())
+
+    def mean_gap(other):
+        return float(np.abs(chroma - other).mean())
+
     # a* b* (stains and shading only darken): a plain plaza scores 0.5-1.3 both ways
     assert mean_gap(chroma[:, ::-1]) > 3 and mean_gap(chroma[::-1, ::-1]) > 3

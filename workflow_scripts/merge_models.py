@@ -7,4 +7,5 @@ from wrivinder.typed_settings import build
 
 with logging_to(snakemake.log[0]):
     merge_models(snakemake.input.sfm, snakemake.input.geolocate, snakemake.input.cameras, snakemake.output.cameras,
-                 snakemake.output.geojson, snakemake.output.report, build(MergeSettings, snakemake.params.settings, "geolocate.merge"))
+                 snakemake.output.geojson, snakemake.output.report,
+                 build(MergeSettings, snakemake.params.settings, "geolocate.merge"))

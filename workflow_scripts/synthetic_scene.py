@@ -7,4 +7,5 @@ from wrivinder.synthetic.settings import SyntheticSettings
 from wrivinder.typed_settings import build
 
 with logging_to(snakemake.log[0]):
-    make_scene(build(SyntheticSettings, snakemake.params.settings, "synthetic"), Path(snakemake.output.satellite).parent)
+    make_scene(build(SyntheticSettings, snakemake.params.settings, "synthetic"),
+               Path(snakemake.output.satellite).parent)

@@ -15,7 +15,8 @@ from .zenith.frame import ZenithFrame
 
 
 def zenith_to_satellite_true(pixels, frame: ZenithFrame, model_centres: dict, ground_truth: pd.DataFrame,
-                             grid: GeoGrid, max_error_m: float = World2ModelSettings().ransac_max_error_m) -> np.ndarray:
+                             grid: GeoGrid,
+                             max_error_m: float = World2ModelSettings().ransac_max_error_m) -> np.ndarray:
     """(N, 2) zenith pixels on the ground plane -> (N, 2) their true satellite pixels."""
     fit = world2model(model_centres, ground_truth, len(model_centres), max_error_m)
     local = fit.similarity.apply(frame.pixel_to_model(np.asarray(pixels, float)))

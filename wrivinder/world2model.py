@@ -75,8 +75,8 @@ def world2model(model_centres: dict, ground_truth: pd.DataFrame, images_given: i
     residuals = np.linalg.norm(sim.apply(src) - tgt, axis=1)
     fraction = len(model_centres) / images_given
     p67 = float(np.percentile(residuals, 67)) if fraction >= MIN_REGISTERED_FRACTION else float("nan")
-    return World2ModelResult(p67, dict(zip(gt["image"], residuals.tolist())), sim, int(inliers.sum()), len(gt), fraction,
-                            frame)
+    return World2ModelResult(p67, dict(zip(gt["image"], residuals.tolist())), sim, int(inliers.sum()), len(gt),
+                             fraction, frame)
 
 
 def camera_centres(reconstruction: pycolmap.Reconstruction) -> dict:

@@ -27,7 +27,8 @@ class TrainSettings:
 @dataclass(frozen=True)
 class DtmSettings:
     backend: str = "ncc_auto"  # ncc | ncc_intensity | ncc_gradient | ncc_all | ncc_auto | dtm
-    sources: tuple[str, ...] = ("ortho", "splat")  # renders searched: the photos' ground mosaic, the splats seen from above
+    # renders searched: the photos' ground mosaic, the splats seen from above
+    sources: tuple[str, ...] = ("ortho", "splat")
     work_gsd_m: float = 0.3  # matching resolution; the tile is resampled to it
     rotations: int = 36  # search angles over the full turn (the zenith x axis knows no north)
     rotation_prior: str = "none"  # none | manhattan: only angles that align the dominant directions
@@ -36,7 +37,8 @@ class DtmSettings:
     prior_min_coherence: float = 0.1  # below this in either image, the full turn is searched
     # x the metric stage's footprint scale (approximate: ~14 % off on synth_area_02)
     scales: tuple[float, ...] = (0.8, 0.9, 1.0, 1.1, 1.2)
-    scale_check_range: tuple[float, float] = (0.5, 2.0)  # a coarse search over these factors checks the footprint's scale
+    # a coarse search over these factors checks the footprint's scale
+    scale_check_range: tuple[float, float] = (0.5, 2.0)
     scale_check_steps: int = 15  # factors in that range, evenly in log scale (0: no check)
     scale_check_gsd_m: float = 0.6  # its matching resolution ...
     scale_check_max_px: int = 200  # ... coarser where the render's ground would span more pixels than this

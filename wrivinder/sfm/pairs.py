@@ -27,10 +27,12 @@ def names_look_sequential(names) -> bool:
 
 def sequential_pairs(names, overlap: int) -> list[tuple[str, str]]:
     ordered = sorted(names, key=_natural_key)
-    return [(ordered[i], ordered[j]) for i in range(len(ordered)) for j in range(i + 1, min(i + 1 + overlap, len(ordered)))]
+    return [(ordered[i], ordered[j]) for i in range(len(ordered))
+            for j in range(i + 1, min(i + 1 + overlap, len(ordered)))]
 
 
-def vlad(descriptors: list[np.ndarray], n_words: int, rng: np.random.Generator, sample_per_image: int = 300) -> np.ndarray:
+def vlad(descriptors: list[np.ndarray], n_words: int, rng: np.random.Generator,
+         sample_per_image: int = 300) -> np.ndarray:
     """One L2-normalised VLAD vector per image (intra-normalised, signed square root)."""
     root = [np.sqrt(np.abs(d.astype(np.float32)) / max(float(np.abs(d).sum(1).mean()), 1e-9)) for d in descriptors]
     sample = np.vstack([d[rng.choice(len(d), min(len(d), sample_per_image), replace=False)] for d in root if len(d)])

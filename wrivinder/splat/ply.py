@@ -63,9 +63,9 @@ def read_ply(path) -> GaussianCloud:
     lines = raw[:end].decode("ascii", "replace").splitlines()
     if "format binary_little_endian 1.0" not in lines:
         raise InputError(path, "only binary little-endian PLY splats are supported")
-    n = next(int(l.split()[2]) for l in lines if l.startswith("element vertex"))
+    n = next(int(line.split()[2]) for line in lines if line.startswith("element vertex"))
     types = {"float": "<f4", "double": "<f8", "uchar": "u1", "int": "<i4"}
-    props = [(l.split()[2], types[l.split()[1]]) for l in lines if l.startswith("property")]
+    props = [(line.split()[2], types[line.split()[1]]) for line in lines if line.startswith("property")]
     data = np.frombuffer(raw, dtype=props, count=n, offset=end + len(b"end_header\n"))
     names = set(data.dtype.names)
     missing = [f for f in ("x", "f_dc_0", "opacity", "scale_0", "rot_0") if f not in names]

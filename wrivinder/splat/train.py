@@ -81,10 +81,12 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     extent = float(1.1 * np.linalg.norm(centres - centres.mean(0), axis=1).max())
     background = torch.nn.Parameter(torch.full((3,), 0.5))
     k = settings.lr_scale
-    rates = {"means": settings.lr_means * extent * k, "quats": settings.lr_quats * k, "log_scales": settings.lr_scales * k,
-             "logit_opacities": settings.lr_opacity * k, "sh0": settings.lr_sh0 * k, "shN": settings.lr_sh0 * k / 20}
+    rates = {"means": settings.lr_means * extent * k, "quats": settings.lr_quats * k,
+             "log_scales": settings.lr_scales * k, "logit_opacities": settings.lr_opacity * k,
+             "sh0": settings.lr_sh0 * k, "shN": settings.lr_sh0 * k / 20}
     optimizer = torch.optim.Adam([{"params": [params[n]], "lr": lr, "name": n} for n, lr in rates.items()]
-                                 + [{"params": [background], "lr": settings.lr_background, "name": "background"}], eps=1e-15)
+                                 + [{"params": [background], "lr": settings.lr_background, "name": "background"}],
+                                 eps=1e-15)
     means_group = next(g for g in optimizer.param_groups if g["name"] == "means")
     strategy = DensifyStrategy(settings.densify, settings.iterations, extent, len(xyz))
     degree_every = max(settings.iterations // (3 * max(settings.sh_degree, 1)), 1)
@@ -118,5 +120,6 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     write_ply(ply_out, GaussianCloud(params["means"].detach().numpy(), sh, params["logit_opacities"].detach().numpy(),
                                      params["log_scales"].detach().numpy(), params["quats"].detach().numpy()))
     write_json(report_out, report)
-    log.info("splat: %d Gaussians, held-out PSNR %s dB in %.0f s", report["gaussians"], report["held_out"]["psnr"], seconds)
+    log.info("splat: %d Gaussians, held-out PSNR %s dB in %.0f s", report["gaussians"], report["held_out"]["psnr"],
+             seconds)
     return report

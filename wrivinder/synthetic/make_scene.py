@@ -64,7 +64,8 @@ def make_scene(settings: SyntheticSettings, out_root) -> dict:
         n = settings.supersample
         for pose in tqdm(poses, desc="photos", mininterval=5):
             origins, dirs, pixel_angle = camera.rays(pose.R, pose.C, n)
-            rgb = world.shade("photos", origins, dirs, lambda t, cos: t * pixel_angle / np.maximum(cos, 0.05) * 0.7,
+            rgb = world.shade("photos", origins, dirs,
+                              lambda t, cos, pixel_angle=pixel_angle: t * pixel_angle / np.maximum(cos, 0.05) * 0.7,
                               lighting, sky_gradient)
             rgb = rgb.reshape(height, n, width, n, 3).mean(axis=(1, 3))
             noisy = rgb + rng.normal(0, 1.2 / 255, rgb.shape).astype(np.float32)

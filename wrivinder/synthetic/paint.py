@@ -32,7 +32,8 @@ class GroundRaster:
 
     def to_px(self, xy) -> np.ndarray:
         xy = np.asarray(xy, float)
-        return np.stack([(xy[..., 0] + self.half_extent) / self.texel_m, (self.half_extent - xy[..., 1]) / self.texel_m], -1)
+        return np.stack([(xy[..., 0] + self.half_extent) / self.texel_m,
+                         (self.half_extent - xy[..., 1]) / self.texel_m], -1)
 
     def _pts(self, xy):
         return np.round(self.to_px(xy) * (1 << SHIFT)).astype(np.int32)
@@ -43,7 +44,8 @@ class GroundRaster:
     def line(self, p0, p1, width_m, rgb, amp=0.2):
         thickness = max(int(round(width_m / self.texel_m)), 1)
         a, b = self._pts(p0), self._pts(p1)
-        cv2.line(self.image, tuple(int(v) for v in a), tuple(int(v) for v in b), _rgba(rgb, amp), thickness, cv2.LINE_AA, SHIFT)
+        cv2.line(self.image, tuple(int(v) for v in a), tuple(int(v) for v in b), _rgba(rgb, amp), thickness,
+                 cv2.LINE_AA, SHIFT)
 
 
 def _rgba(rgb, amp):
@@ -65,7 +67,8 @@ def _seams(raster, plan, polygon, spacing, rgb, width=0.04):
     y = raster.half_extent - (ys + 0.5) * raster.texel_m
     c, s = np.cos(plan.grid_rotation), np.sin(plan.grid_rotation)
     u, v = c * x + s * y, -s * x + c * y
-    on = (np.abs((u / spacing + 0.5) % 1 - 0.5) * spacing < width) | (np.abs((v / spacing + 0.5) % 1 - 0.5) * spacing < width)
+    on = ((np.abs((u / spacing + 0.5) % 1 - 0.5) * spacing < width)
+          | (np.abs((v / spacing + 0.5) % 1 - 0.5) * spacing < width))
     raster.image[ys[on], xs[on], :3] = (raster.image[ys[on], xs[on], :3] * np.asarray(rgb)).astype(np.uint8)
 
 

@@ -79,7 +79,8 @@ CARS = [(0.8, 0.8, 0.82), (0.1, 0.1, 0.12), (0.6, 0.08, 0.08), (0.15, 0.25, 0.55
 
 def _building(plan, rng, u0, v0, u1, v1, door_on_front=False):
     corners = plan.rect(u0, v0, u1, v1)
-    b = Building(corners=corners, height=float(rng.uniform(7, 16)), facade_rgb=_colour(rng, FACADES[rng.integers(len(FACADES))]),
+    b = Building(corners=corners, height=float(rng.uniform(7, 16)),
+                 facade_rgb=_colour(rng, FACADES[rng.integers(len(FACADES))]),
                  roof_rgb=_colour(rng, ROOFS[rng.integers(len(ROOFS))], 0.04), storey_m=float(rng.uniform(3.2, 3.8)),
                  bay_m=float(rng.uniform(2.6, 3.6)))
     if door_on_front:
@@ -106,11 +107,12 @@ def _cars_in_rows(plan, rng, u0, v0, u1, v1, stall_w=2.6, p_photo=0.5, p_sat=0.6
         for v, yaw in ((v0 + 2.6, np.pi / 2), (v1 - 2.6, -np.pi / 2)):
             in_photos, in_sat = rng.random() < p_photo, rng.random() < p_sat
             if in_photos or in_sat:
-                plan.cars.append(Car(tuple(plan.to_world([u, v])), yaw + plan.grid_rotation, CARS[rng.integers(len(CARS))],
-                                     in_photos, in_sat))
+                plan.cars.append(Car(tuple(plan.to_world([u, v])), yaw + plan.grid_rotation,
+                                     CARS[rng.integers(len(CARS))], in_photos, in_sat))
         for uu in (u0, u + stall_w / 2):
             for v in (v0, v1):
-                plan.lines.append((plan.to_world([uu, v]), plan.to_world([uu, v + (5.2 if v == v0 else -5.2)]), 0.12, (0.9, 0.9, 0.85)))
+                plan.lines.append((plan.to_world([uu, v]), plan.to_world([uu, v + (5.2 if v == v0 else -5.2)]), 0.12,
+                                   (0.9, 0.9, 0.85)))
 
 
 def _block(plan, rng, bu, bv, kind):
@@ -147,7 +149,8 @@ def _entrance_features(plan, rng, u0, v0, u1, v1):
     band_u0, band_u1 = (u0, door_u + rng.uniform(1, 6)) if rng.random() < 0.5 else (door_u - rng.uniform(1, 6), u1)
     plan.patches.append(GroundPatch("brick", plan.rect(band_u0, band_v, band_u1, band_v + rng.uniform(1.0, 1.8))))
     placed = []
-    for kind in rng.permutation(["flowers_red", "flowers_yellow", "lawn", "flowers_red", "lawn"])[:int(rng.integers(3, 6))]:
+    for kind in rng.permutation(["flowers_red", "flowers_yellow", "lawn", "flowers_red",
+                                 "lawn"])[:int(rng.integers(3, 6))]:
         for _ in range(30):
             w, d = rng.uniform(2.0, 5.0), rng.uniform(1.0, 2.5)
             cu, cv = rng.uniform(u0 + w / 2 + 0.5, u1 - w / 2 - 0.5), rng.uniform(v0 + d / 2 + 0.5, v1 - d / 2 - 0.5)
@@ -201,7 +204,8 @@ def plan_world(rng: np.random.Generator, half_extent: float, grid_rotation_deg: 
             if iu == 0 and iv == 0:
                 _central_block(plan, rng, kind)
             else:
-                _block(plan, rng, bu, bv, rng.choice(["buildings", "buildings", "buildings", "parking", "plaza", "park"]))
+                _block(plan, rng, bu, bv,
+                       rng.choice(["buildings", "buildings", "buildings", "parking", "plaza", "park"]))
     for iu in range(-nu, nu + 2):  # road markings: dashed centre lines and crosswalks
         u = (iu - 0.5) * PITCH_U
         for v in np.arange(-reach, reach, 6.0):
@@ -214,5 +218,6 @@ def plan_world(rng: np.random.Generator, half_extent: float, grid_rotation_deg: 
             u = (iu - 0.5) * PITCH_U
             for k in range(-4, 5):  # zebra stripes across the road before the intersection
                 vv = v + ROAD_W / 2 + 1.5
-                plan.lines.append((plan.to_world([u + k * 1.0, vv]), plan.to_world([u + k * 1.0, vv + 2.5]), 0.5, (0.93, 0.93, 0.93)))
+                plan.lines.append((plan.to_world([u + k * 1.0, vv]), plan.to_world([u + k * 1.0, vv + 2.5]), 0.5,
+                                   (0.93, 0.93, 0.93)))
     return plan

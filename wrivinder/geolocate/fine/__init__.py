@@ -29,7 +29,8 @@ log = logging.getLogger(__name__)
 
 # name -> (side, sat_rgb, base, settings, metres_per_sat_px) -> Proposal
 PROPOSERS = {"dense": dense.propose, "ecc": ecc.propose, "features": features.propose}
-BACKENDS = (*PROPOSERS, "learned", "none")  # what fine.backend may name; learned is built around its matcher at run time
+# what fine.backend may name; learned is built around its matcher at run time
+BACKENDS = (*PROPOSERS, "learned", "none")
 FALLBACKS = (*PROPOSERS, "none")  # what fine.fallback may name
 
 

@@ -69,8 +69,9 @@ def learned_backend(matcher):
         keep &= np.hypot(*(us - uz).T) <= shift_work + 2
         details["kept_matches"] = int(keep.sum())
         if keep.sum() < settings.min_matches:
-            return Proposal(None, {**details, "reason": f"{int(keep.sum())} matches score >= "
-                                                        f"{settings.learned_min_score} inside the coverage and shift bound"})
+            return Proposal(None, {**details,
+                                   "reason": f"{int(keep.sum())} matches score >= {settings.learned_min_score} "
+                                             "inside the coverage and shift bound"})
         return ransac_proposal(uz[keep].astype(np.float32), us[keep].astype(np.float32), side, base, settings, details)
 
     return _learned
