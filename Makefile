@@ -1,5 +1,6 @@
 # The two commands a newcomer needs:  `make demo`  and  `make test`.
-# Both create .venv (Python 3.11) and install what is missing, once; `make test` lints the workflow first.
+# Both create .venv (Python 3.11) and install what is missing, once; `make test` lints the code (ruff)
+# and the workflow (snakemake --lint) first.
 VENV   ?= .venv
 PYTHON ?= python3
 CORES  ?= 2
@@ -31,6 +32,7 @@ demo-quick: $(STAMP)
 		results/synth_tiny/georeferenced.json
 
 test: $(STAMP) $(LEARNED_STAMP)
+	PATH=$(abspath $(BIN)):$$PATH ruff check .
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
 	PATH=$(abspath $(BIN)):$$PATH python -m pytest -q
 
@@ -43,6 +45,7 @@ nightly: $(STAMP)
 	PATH=$(abspath $(BIN)):$$PATH snakemake --report results/report.html all_scenes
 
 lint: $(STAMP)
+	PATH=$(abspath $(BIN)):$$PATH ruff check .
 	PATH=$(abspath $(BIN)):$$PATH snakemake --lint
 
 clean-results:
