@@ -5,6 +5,7 @@ from pathlib import Path
 from snakemake.utils import min_version, validate
 
 from wrivinder import config as wcfg
+from wrivinder.handoff.run_files import run_files
 from wrivinder.registry import SceneRegistry
 
 min_version("9.0")
@@ -43,6 +44,6 @@ rule demo:
     """The README's main job: the default scene end to end (camera GPS, metrics, overlay, the georeferenced model)."""
     default_target: True
     input:
-        f"results/{config['default_scene']}/metrics.json",
-        f"results/{config['default_scene']}/overlay.png",
-        f"results/{config['default_scene']}/georeferenced.json",
+        run_files(config["default_scene"]).metrics_json,
+        run_files(config["default_scene"]).overlay_png,
+        run_files(config["default_scene"]).georeferenced_json,

@@ -20,15 +20,14 @@ from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
 from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.settings import DtmSettings
 from wrivinder.dtm.stage import locate
-from wrivinder.io import read_json
-from wrivinder.metric.footprint import sat_per_zenith_px
+from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.placement import placement_error
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction
 from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
-from wrivinder.zenith.frame import ZenithFrame
 from wrivinder.zenith.png import read_rgba_png
 
 CENTRE_OK_M, ROTATION_OK_DEG = 3.0, 5.0
@@ -80,14 +79,13 @@ def variant_settings(base: DtmSettings, overrides: dict, prior=None) -> DtmSetti
 def score_scene(s: WorkflowSettings, scene: str, variants) -> list[dict]:
     results = run_dir(scene)
     root = scene_dir(scene)
-    frame = ZenithFrame.from_dict(read_json(results / "zenith.json")["zenith"])
+    frame = ZenithJson.read(results / "zenith.json").frame
     centres = camera_centres(load_reconstruction(results / "sparse"))
     sat = load_satellite(root / "satellite.tif")
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)), sat.grid,
                            s.world2model.ransac_max_error_m)
     rgba = read_rgba_png(results / "zenith.png")
-    sat_per_zen = sat_per_zenith_px(read_json(results / "footprint.json"), (rgba.shape[1], rgba.shape[0]),
-                                    results / "footprint.json")
+    sat_per_zen = FootprintJson.read(results / "footprint.json").satellite_scale()
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
     records = []
     for name in variants:

@@ -49,14 +49,15 @@ from wrivinder.evaluation import (
     load_scene_ground_truth,
 )
 from wrivinder.geolocate.stage import run_geolocate
-from wrivinder.io import read_json, write_json
+from wrivinder.handoff.dtm_json import DtmJson
+from wrivinder.handoff.zenith_json import ZenithJson
+from wrivinder.io import write_json
 from wrivinder.placement import Placement, placement_error, wrap_degrees
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction
 from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
-from wrivinder.zenith.frame import ZenithFrame
 
 OFFSETS_M = (1.0, 2.0, 3.0)
 DIRECTIONS = 8  # compass directions, 45 degrees apart (0 = north, clockwise)
@@ -104,12 +105,13 @@ class Scene:
         if missing:
             raise SystemExit(f"{scene}: missing {', '.join(map(str, missing))} "
                              f"(snakemake --cores 2 results/{scene}/footprint.json)")
-        frame = ZenithFrame.from_dict(read_json(self.results / "zenith.json")["zenith"])
+        frame = ZenithJson.read(self.results / "zenith.json").frame
         centres = camera_centres(load_reconstruction(self.results / "sparse"))
         sat = load_satellite(self.satellite)
         self.truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)),
                                     sat.grid, ws.world2model.ransac_max_error_m)
         self.gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))  # as dtm_benchmark.py
+        self.zenith_size = (frame.width, frame.height)
         self.gt, _ = load_scene_ground_truth(root, root / "cameras_gt.csv")
         self.tmp = tmp
 
@@ -206,7 +208,7 @@ def score_from_dtm(ws: WorkflowSettings, scene: str, fine_overrides: dict) -> di
     on, off = fine_on_and_off(ws, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(ws, scene, Path(tmp))
-        start = Placement.from_dict(read_json(s.results / "dtm.json")["best"])
+        start = DtmJson.read(s.results / "dtm.json", s.zenith_size).best
         row = s.trial(start, on, off)
         truth = s.truth.as_dict()
     b, a = row["before"], row["after"]

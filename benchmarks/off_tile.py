@@ -38,14 +38,13 @@ from wrivinder.dtm.stage import run_dtm
 from wrivinder.errors import InputError, StageError
 from wrivinder.evaluation import geolocation_errors, load_predictions
 from wrivinder.geolocate.stage import run_geolocate
-from wrivinder.io import read_json, write_json
-from wrivinder.metric.footprint import in_tile_pixels
+from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.satellite import read_tile_grid
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction
 from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
-from wrivinder.zenith.frame import ZenithFrame
 
 RENDERS = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
 
@@ -72,13 +71,13 @@ def cut_tile(ws: WorkflowSettings, run: Path, root: Path, truth_table, margin_m:
     """The run's own tile less the ground it shows: {"tile", "record"} or {"skipped", "record"}."""
     tile = root / "satellite.tif"
     grid = read_tile_grid(tile)
-    frame = ZenithFrame.from_dict(read_json(run / "zenith.json")["zenith"])
+    frame = ZenithJson.read(run / "zenith.json").frame
     truth = true_placement(frame, camera_centres(load_reconstruction(run / "sparse")), truth_table, grid,
                            ws.world2model.ransac_max_error_m)
     outline, margin_px = truth.outline(), margin_m / float(np.mean(grid.ground_sampling_distance_m()))
     box = (*(outline.min(axis=0) - margin_px), *(outline.max(axis=0) + margin_px))
-    footprint = read_json(run / "footprint.json")
-    need_px = max(footprint["W_px"], footprint["H_px"]) * max(ws.dtm.scales)
+    footprint = FootprintJson.read(run / "footprint.json")
+    need_px = max(footprint.width_px, footprint.height_px) * max(ws.dtm.scales)
     record = {"tile_px": [grid.width, grid.height], "cut_box_px": [round(float(v)) for v in box],
               "render_need_px": round(need_px)}
     window = strip_beside(box, grid.width, grid.height, need_px)
@@ -91,7 +90,7 @@ def cut_tile(ws: WorkflowSettings, run: Path, root: Path, truth_table, margin_m:
 
 def other_tile(run: Path, tile: Path, work: Path) -> dict:
     """Another place's tile, with the run's footprint in that tile's pixels."""
-    write_json(work / "footprint.json", in_tile_pixels(read_json(run / "footprint.json"), tile))
+    FootprintJson.read(run / "footprint.json").in_tile_pixels(tile).write(work / "footprint.json", {})
     return {"tile": tile, "footprint": work / "footprint.json", "record": {"tile": str(tile)}}
 
 

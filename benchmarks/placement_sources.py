@@ -23,14 +23,13 @@ from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
 from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.images import resample_tile
 from wrivinder.dtm.ncc import MODES, ncc_score_maps
-from wrivinder.io import read_json
-from wrivinder.metric.footprint import sat_per_zenith_px
+from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.satellite import load_satellite
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction
 from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
-from wrivinder.zenith.frame import ZenithFrame
 from wrivinder.zenith.png import read_rgba_png
 
 SOURCES = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
@@ -59,7 +58,7 @@ def score_source(tile, rgba, truth, base, work_per_sat, work_gsd, settings, back
 
 def score_scene(ws: WorkflowSettings, scene: str, root: Path, backends) -> list[dict]:
     results = run_dir(scene)
-    frame = ZenithFrame.from_dict(read_json(results / "zenith.json")["zenith"])
+    frame = ZenithJson.read(results / "zenith.json").frame
     centres = camera_centres(load_reconstruction(results / "sparse"))
     sat = load_satellite(root / "satellite.tif")
     photos = [p.name for p in (root / "images").iterdir()]
@@ -69,11 +68,11 @@ def score_scene(ws: WorkflowSettings, scene: str, root: Path, backends) -> list[
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
     work_per_sat = gsd / dtm.work_gsd_m
     tile = resample_tile(sat.rgb, work_per_sat)
-    footprint = read_json(results / "footprint.json")
+    sat_per_zen = FootprintJson.read(results / "footprint.json").satellite_scale()
     records = []
     for source, name in SOURCES.items():
         rgba = read_rgba_png(results / name)
-        base = sat_per_zenith_px(footprint, (rgba.shape[1], rgba.shape[0]), results / "footprint.json") * work_per_sat
+        base = sat_per_zen * work_per_sat
         for backend in backends:
             r = score_source(tile, rgba, truth, base, work_per_sat, dtm.work_gsd_m, dtm, backend)
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,

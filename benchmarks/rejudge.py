@@ -17,7 +17,8 @@ from benchmarks.common import settings
 from wrivinder.geolocate.fine import FineResult
 from wrivinder.geolocate.settings import VerdictSettings
 from wrivinder.geolocate.verify import Candidate, judge, scale_evidence
-from wrivinder.io import read_json
+from wrivinder.handoff import read_record
+from wrivinder.handoff.dtm_json import DtmJson
 from wrivinder.placement import Placement
 
 
@@ -34,7 +35,8 @@ def recorded_candidates(check: dict) -> list[Candidate]:
 
 
 def rejudge(folder: Path, verdict_settings: VerdictSettings) -> dict:
-    report, dtm = read_json(folder / "geolocate.json"), read_json(folder / "dtm.json")
+    report = read_record(folder / "geolocate.json", "geolocate")
+    dtm = DtmJson.from_dict(read_record(folder / "dtm.json", "dtm", ("best",)), folder / "dtm.json")
     scale_range, disputed = scale_evidence(dtm, verdict_settings.scale_dispute_ratio)
     _, verdict = judge(recorded_candidates(report["placement_check"]), float(report["satellite_gsd_m"]), scale_range,
                        verdict_settings, disputed)

@@ -17,7 +17,7 @@ import pycolmap
 
 from benchmarks.common import REPO, append_record, machine, run_dir, scene_dir, settings
 from wrivinder.ground_truth import scene_ground_truth
-from wrivinder.io import read_json
+from wrivinder.handoff import read_record
 from wrivinder.world2model import camera_centres, world2model
 
 
@@ -30,7 +30,7 @@ def main():
     for scene in args.scenes:
         target = f"results/{scene}/sfm.json"
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(args.cores), target], cwd=REPO, check=True)
-        report = read_json(run_dir(scene) / "sfm.json")
+        report = read_record(run_dir(scene) / "sfm.json", "sfm")
         rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
         gt, gt_source = scene_ground_truth(scene_dir(scene))
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,

@@ -23,7 +23,7 @@ import torch
 from benchmarks.common import RECORDS, REPO, append_record, machine, run_dir, scene_dir
 from wrivinder.geodesy import LocalFrame
 from wrivinder.ground_truth import scene_ground_truth
-from wrivinder.io import read_json
+from wrivinder.handoff import read_record
 from wrivinder.satellite import load_satellite
 from wrivinder.splat.ply import read_ply
 from wrivinder.splat.rasterize import Camera, rasterize
@@ -78,7 +78,7 @@ def main():
     for scene in args.scenes:
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", f"results/{scene}/splat.json"], cwd=REPO,
                        check=True)
-        report = read_json(run_dir(scene) / "splat.json")
+        report = read_record(run_dir(scene) / "splat.json", "splat")
         png = out / f"{scene}_zenith_vs_satellite.png"
         coverage = zenith_vs_satellite(scene, 0.1, png)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),

@@ -5,6 +5,7 @@ from snakemake.exceptions import WorkflowError
 
 from wrivinder import config as wcfg
 from wrivinder.errors import InputError
+from wrivinder.handoff.run_files import run_files
 from wrivinder.scene import list_images
 from wrivinder.typed_settings import as_params
 
@@ -21,6 +22,7 @@ wildcard_constraints:
 
 
 SYNTHETIC_SCENES = REGISTRY.synthetic_names()
+RUN = run_files("{scene}")  # every rule's files: RUN.zenith_json is "results/{scene}/zenith.json"
 
 
 def scene_of(run):
@@ -65,11 +67,11 @@ def scene_files(wildcards):
 
 
 def stage_log(stage):
-    return f"results/{{scene}}/logs/{stage}.log"
+    return RUN.log(stage)
 
 
 def stage_benchmark(stage):
-    return f"results/{{scene}}/benchmarks/{stage}.tsv"
+    return RUN.benchmark(stage)
 
 
 def required_satellite(wildcards):

@@ -3,15 +3,15 @@
 
 rule dtm:
     input:
-        zenith_png="results/{scene}/zenith.png",
-        ortho_png="results/{scene}/zenith_ortho.png",
-        footprint="results/{scene}/footprint.json",
+        zenith_png=RUN.zenith_png,
+        ortho_png=RUN.ortho_png,
+        footprint=RUN.footprint_json,
         satellite=required_satellite,
     output:
-        heatmap="results/{scene}/dtm_heatmap.npy",
-        picture=report("results/{scene}/dtm_heatmap.png", caption="../report/dtm_heatmap.rst", category="Scenes",
+        heatmap=RUN.dtm_heatmap_npy,
+        picture=report(RUN.dtm_heatmap_png, caption="../report/dtm_heatmap.rst", category="Scenes",
                        subcategory="{scene}", labels={"scene": "{scene}", "figure": "DTM heatmap"}),
-        report="results/{scene}/dtm.json",
+        report=RUN.dtm_json,
     params:
         settings=as_params(SETTINGS.dtm),
     conda:

@@ -5,18 +5,18 @@
 
 rule geolocate:
     input:
-        dtm="results/{scene}/dtm.json",
-        zenith_png="results/{scene}/zenith.png",
-        ortho_png="results/{scene}/zenith_ortho.png",
-        zenith="results/{scene}/zenith.json",
-        footprint="results/{scene}/footprint.json",
-        sparse="results/{scene}/sparse",
-        splat="results/{scene}/splat.ply",
+        dtm=RUN.dtm_json,
+        zenith_png=RUN.zenith_png,
+        ortho_png=RUN.ortho_png,
+        zenith=RUN.zenith_json,
+        footprint=RUN.footprint_json,
+        sparse=RUN.sparse,
+        splat=RUN.splat_ply,
         satellite=required_satellite,
     output:
-        cameras="results/{scene}/cameras_model.csv",
-        report="results/{scene}/geolocate.json",
-        zenith_geo="results/{scene}/zenith_geo.tif",
+        cameras=RUN.cameras_model_csv,
+        report=RUN.geolocate_json,
+        zenith_geo=RUN.zenith_geo_tif,
     params:
         settings=as_params(SETTINGS.geolocate, without=("merge",)),
     conda:
@@ -36,13 +36,13 @@ rule geolocate:
 rule georeference:
     """The model and the splats in the local metric frame the geolocation found."""
     input:
-        sparse="results/{scene}/sparse",
-        splat="results/{scene}/splat.ply",
-        geolocate="results/{scene}/geolocate.json",
+        sparse=RUN.sparse,
+        splat=RUN.splat_ply,
+        geolocate=RUN.geolocate_json,
     output:
-        sparse=directory("results/{scene}/sparse_geo"),
-        ply="results/{scene}/splat_geo.ply",
-        report="results/{scene}/georeferenced.json",
+        sparse=directory(RUN.sparse_geo),
+        ply=RUN.splat_geo_ply,
+        report=RUN.georeferenced_json,
     conda:
         "../envs/wrivinder.yaml"
     resources:
@@ -58,13 +58,13 @@ rule georeference:
 
 rule merge_models:
     input:
-        sfm="results/{scene}/sfm.json",
+        sfm=RUN.sfm_json,
         geolocate=lambda w: [f"{run}/geolocate.json" for run in geolocated_runs(w)],
         cameras=lambda w: [f"{run}/cameras_model.csv" for run in geolocated_runs(w)],
     output:
-        cameras="results/{scene}/cameras_gps.csv",
-        geojson="results/{scene}/cameras.geojson",
-        report="results/{scene}/models.json",
+        cameras=RUN.cameras_gps_csv,
+        geojson=RUN.cameras_geojson,
+        report=RUN.models_json,
     wildcard_constraints:
         scene=SCENE,
     params:

@@ -6,7 +6,8 @@ def geolocated_runs(wildcards):
     """The run folders of every geolocated model of the scene: the largest's, then models/<k>."""
     submodels = Path(checkpoints.sfm.get(scene=wildcards.scene).output.submodels)
     indices = sorted(int(p.name) for p in submodels.iterdir() if p.is_dir() and p.name.isdigit())
-    return [f"results/{wildcards.scene}"] + [f"results/{wildcards.scene}/models/{k}" for k in indices]
+    run = run_files(wildcards.scene)
+    return [run.root] + [run.model(k).root for k in indices]
 
 
 def optional_satellite(wildcards):
@@ -20,7 +21,7 @@ def segmentation_photos(wildcards):
 
 
 def mono_depth_sparse(wildcards):
-    return f"results/{wildcards.scene}/sparse" if wcfg.mono_depth_enabled(SETTINGS) else []
+    return run_files(wildcards.scene).sparse if wcfg.mono_depth_enabled(SETTINGS) else []
 
 
 def mono_depth_photos(wildcards):
@@ -31,10 +32,10 @@ def metrics_inputs(wildcards):
     """What the scene has decides what is scored: a scene without a satellite tile (lund) has
     no geolocation, only World2Model."""
     files = scene_files(wildcards)
-    inputs = {"sfm": f"results/{wildcards.scene}/sfm.json", "sparse": f"results/{wildcards.scene}/sparse"}
+    inputs = {"sfm": run_files(wildcards.scene).sfm_json, "sparse": run_files(wildcards.scene).sparse}
     if "satellite" in files:
-        inputs["cameras_gps"] = f"results/{wildcards.scene}/cameras_gps.csv"
-        inputs["models"] = f"results/{wildcards.scene}/models.json"
+        inputs["cameras_gps"] = run_files(wildcards.scene).cameras_gps_csv
+        inputs["models"] = run_files(wildcards.scene).models_json
     if "ground_truth" in files:
         inputs["ground_truth"] = files["ground_truth"]
     return inputs
@@ -46,8 +47,8 @@ def overlay_inputs(wildcards):
         raise WorkflowError(f"scene '{wildcards.scene}' has no satellite.tif, so it has no geolocation and no "
                             f"overlay (its metrics.json carries World2Model only)")
     inputs = {"satellite": files["satellite"],
-              "cameras_gps": f"results/{wildcards.scene}/cameras_gps.csv",
-              "placement": f"results/{wildcards.scene}/models.json"}
+              "cameras_gps": run_files(wildcards.scene).cameras_gps_csv,
+              "placement": run_files(wildcards.scene).models_json}
     if "ground_truth" in files:
         inputs["ground_truth"] = files["ground_truth"]
     return inputs

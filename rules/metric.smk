@@ -3,14 +3,14 @@
 
 rule metric:
     input:
-        zenith="results/{scene}/zenith.json",
-        scene=lambda w: f"results/{scene_of(w.scene)}/scene.json",
-        zenith_png="results/{scene}/zenith.png",
+        zenith=RUN.zenith_json,
+        scene=lambda w: run_files(scene_of(w.scene)).scene_json,
+        zenith_png=RUN.zenith_png,
         satellite=optional_satellite,
         sparse=mono_depth_sparse,
         images=mono_depth_photos,
     output:
-        "results/{scene}/footprint.json",
+        RUN.footprint_json,
     params:
         images_dir=scene_images,
         settings=as_params(SETTINGS.metric),

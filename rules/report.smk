@@ -6,12 +6,12 @@ rule metrics:
     input:
         unpack(metrics_inputs),
     output:
-        "results/{scene}/metrics.json",
+        RUN.metrics_json,
     wildcard_constraints:
         scene=SCENE,
     params:
         root=lambda w: str(scene_root(w.scene)),
-        benchmarks=lambda w: f"results/{w.scene}/benchmarks",
+        benchmarks=lambda w: run_files(w.scene).benchmarks_dir,
         settings=as_params(SETTINGS.world2model),
     conda:
         "../envs/wrivinder.yaml"
@@ -30,7 +30,7 @@ rule overlay:
     input:
         unpack(overlay_inputs),
     output:
-        report("results/{scene}/overlay.png", caption="../report/overlay.rst", category="Scenes",
+        report(RUN.overlay_png, caption="../report/overlay.rst", category="Scenes",
                subcategory="{scene}", labels={"scene": "{scene}", "figure": "overlay"}),
     wildcard_constraints:
         scene=SCENE,
@@ -56,7 +56,7 @@ SATELLITE_SCENES = [s for s in TABLE_SCENES if s in SYNTHETIC_SCENES
 
 rule results_table:
     input:
-        expand("results/{scene}/metrics.json", scene=TABLE_SCENES),
+        expand(RUN.metrics_json, scene=TABLE_SCENES),
     output:
         csv=report("results/table.csv", caption="../report/table.rst", category="Results table",
                    labels={"table": "csv"}),
@@ -105,4 +105,4 @@ rule all_scenes:
     input:
         "results/table.md",
         "results/trend.png",
-        expand("results/{scene}/overlay.png", scene=SATELLITE_SCENES),
+        expand(RUN.overlay_png, scene=SATELLITE_SCENES),

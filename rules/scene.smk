@@ -6,7 +6,7 @@ rule scene_check:
         unpack(scene_files),
         images=scene_photos,
     output:
-        "results/{scene}/scene.json",
+        RUN.scene_json,
     wildcard_constraints:
         scene=SCENE,
     params:

@@ -5,11 +5,11 @@
 checkpoint sfm:
     input:
         images=scene_photos,
-        checked="results/{scene}/scene.json",
+        checked=RUN.scene_json,
     output:
-        sparse=directory("results/{scene}/sparse"),
-        submodels=directory("results/{scene}/submodels"),
-        report="results/{scene}/sfm.json",
+        sparse=directory(RUN.sparse),
+        submodels=directory(RUN.submodels),
+        report=RUN.sfm_json,
     wildcard_constraints:
         scene=SCENE,
     params:
@@ -32,9 +32,9 @@ checkpoint sfm:
 rule submodel:
     """Model k of the scene's SfM as the sparse/ of its own run folder, models/<k>/."""
     input:
-        "results/{scene}/submodels",
+        RUN.submodels,
     output:
-        directory("results/{scene}/models/{k}/sparse"),
+        directory(RUN.model("{k}").sparse),
     wildcard_constraints:
         scene=SCENE,
         k="[0-9]+",
@@ -42,6 +42,6 @@ rule submodel:
     conda:
         "../envs/wrivinder.yaml"
     log:
-        "results/{scene}/logs/submodel_{k}.log",
+        RUN.log("submodel_{k}"),
     shell:
         "cp -r {input:q}/{wildcards.k} {output:q} 2> {log:q}"

@@ -3,11 +3,11 @@
 
 rule splat:
     input:
-        sparse="results/{scene}/sparse",
+        sparse=RUN.sparse,
         images=scene_photos,
     output:
-        ply="results/{scene}/splat.ply",
-        report="results/{scene}/splat.json",
+        ply=RUN.splat_ply,
+        report=RUN.splat_json,
     params:
         images_dir=scene_images,
         settings=as_params(SETTINGS.splat),

@@ -4,14 +4,14 @@
 rule ortho:
     """The photos' own ground pixels on the ground plane, in the zenith frame (true orthophoto)."""
     input:
-        sparse="results/{scene}/sparse",
-        splat="results/{scene}/splat.ply",
-        splat_report="results/{scene}/splat.json",
-        zenith="results/{scene}/zenith.json",
+        sparse=RUN.sparse,
+        splat=RUN.splat_ply,
+        splat_report=RUN.splat_json,
+        zenith=RUN.zenith_json,
         images=scene_photos,
     output:
-        png="results/{scene}/zenith_ortho.png",
-        report="results/{scene}/zenith_ortho.json",
+        png=RUN.ortho_png,
+        report=RUN.ortho_json,
     params:
         images_dir=scene_images,
         settings=as_params(SETTINGS.ortho),
@@ -31,15 +31,15 @@ rule ortho:
 
 rule zenith:
     input:
-        sparse="results/{scene}/sparse",
-        splat="results/{scene}/splat.ply",
-        scene=lambda w: f"results/{scene_of(w.scene)}/scene.json",
+        sparse=RUN.sparse,
+        splat=RUN.splat_ply,
+        scene=lambda w: run_files(scene_of(w.scene)).scene_json,
         satellite=optional_satellite,
         images=segmentation_photos,
     output:
-        png="results/{scene}/zenith.png",
-        points_png="results/{scene}/zenith_points.png",
-        report="results/{scene}/zenith.json",
+        png=RUN.zenith_png,
+        points_png=RUN.zenith_points_png,
+        report=RUN.zenith_json,
     params:
         images_dir=scene_images,
         settings=as_params(SETTINGS.zenith),

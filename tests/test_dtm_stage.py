@@ -10,6 +10,7 @@ from rasterio.transform import from_origin
 from wrivinder.dtm.settings import DtmSettings
 from wrivinder.dtm.stage import check_gsd, run_dtm
 from wrivinder.errors import InputError, StageError
+from wrivinder.handoff.footprint_json import FootprintJson
 from wrivinder.placement import Placement, placement_error
 
 GSD = 0.3  # UTM metres per pixel: the working resolution, so working = satellite pixels
@@ -28,8 +29,17 @@ def _inputs(tmp_path, truth: Placement, zenith_scale: float = 0.5):
     png = tmp_path / "zenith.png"
     cv2.imwrite(str(png), cv2.cvtColor(zenith, cv2.COLOR_RGBA2BGRA))
     footprint = tmp_path / "footprint.json"
-    footprint.write_text(json.dumps({"W_px": 120 * zenith_scale, "H_px": 80 * zenith_scale}))
+    _footprint(zenith_scale).write(footprint, {})
     return png, footprint, sat
+
+
+def _footprint(sat_per_zenith_px, on_tile=True) -> FootprintJson:
+    """The metric stage's footprint of the 120 x 80 render: ``sat_per_zenith_px`` tile pixels per render pixel."""
+    m = sat_per_zenith_px * GSD
+    if not on_tile:
+        return FootprintJson(m, (120, 80), 120 * m, 80 * m)
+    return FootprintJson(m, (120, 80), 120 * m, 80 * m, 120 * sat_per_zenith_px, 80 * sat_per_zenith_px, (GSD, GSD),
+                         sat_per_zenith_px)
 
 
 def _run(tmp_path, png, footprint, sat, **kw):
@@ -74,7 +84,7 @@ def test_prior_region_limits_the_search(tmp_path):
 def test_bad_inputs_are_named_and_leave_nothing(tmp_path):
     truth = Placement((170.0, 120.0), 105.0, 0.5, (120, 80))
     png, footprint, sat = _inputs(tmp_path, truth)
-    footprint.write_text(json.dumps({"W_m": 12.0}))
+    _footprint(0.5, on_tile=False).write(footprint, {})
     with pytest.raises(InputError, match="footprint.json.*no satellite size"):
         _run(tmp_path, png, footprint, sat)
     cv2.imwrite(str(png), np.zeros((20, 20, 3), np.uint8))
@@ -101,7 +111,7 @@ def test_two_renders_are_both_searched_and_their_agreement_reported(tmp_path):
 def test_a_render_larger_than_the_tile_is_refused_naming_the_tile(tmp_path):
     truth = Placement((170.0, 120.0), 105.0, 0.5, (120, 80))
     png, footprint, sat = _inputs(tmp_path, truth)
-    footprint.write_text(json.dumps({"W_px": 120 * 4.0, "H_px": 80 * 4.0}))  # 480 x 320 px on a 300 px tile
+    _footprint(4.0).write(footprint, {})  # 480 x 320 px on a 300 px tile
     out = tmp_path / "out"
     with pytest.raises(StageError, match="does not cover the scene") as err:
         run_dtm({"splat": png}, footprint, sat, out / "h.npy", out / "h.png", out / "d.json", DtmSettings())

@@ -38,7 +38,7 @@ def test_model_and_splats_land_in_the_local_metric_frame(scene, tmp_path):  # no
 
 def test_a_geolocate_json_without_a_similarity_is_named(scene, tmp_path):  # noqa: F811
     d, _, _ = scene
-    write_json(tmp_path / "geolocate.json", {"verdict": "placed"})
+    write_json(tmp_path / "geolocate.json", {"verdict": "placed", "confidence": 1.0})
     with pytest.raises(InputError, match="geolocate.json: no usable model"):
         run_georeference(d / "sparse", d / "splat.ply", tmp_path / "geolocate.json", tmp_path / "s",
                          tmp_path / "p.ply", tmp_path / "g.json")

@@ -11,6 +11,7 @@ from wrivinder.geodesy import LocalFrame
 from wrivinder.geolocate.merge import confirmed, contradicted, judge_models, merge_models
 from wrivinder.geolocate.settings import MergeSettings
 from wrivinder.io import read_json, write_json
+from wrivinder.placement import Placement
 
 FRAME = LocalFrame(52.52, 13.40)
 SETTINGS = MergeSettings(agree_m=30.0, link_min_inliers=100, min_confidence=0.6)
@@ -41,7 +42,8 @@ def _scene(tmp_path, second_at_m: float, confidences=(0.9, 0.4), cross=True):
         run.mkdir()
         _cameras(run / "cameras_model.csv", names, xy)
         write_json(run / "geolocate.json", {"verdict": "placed" if conf >= 0.6 else "ambiguous", "confidence": conf,
-                                            "source": "ortho", "placement": {"centre_px": [k, k]}})
+                                            "source": "ortho",
+                                            "placement": Placement((k, k), 0.0, 1.0, (10, 10)).as_dict()})
         runs.append(run)
     out = tmp_path / "out"
     report = merge_models(tmp_path / "sfm.json", [r / "geolocate.json" for r in runs],

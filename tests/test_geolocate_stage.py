@@ -15,6 +15,8 @@ from wrivinder.errors import InputError
 from wrivinder.geodesy import GeoGrid, LocalFrame, geodesic_distance_m, utm_crs
 from wrivinder.geolocate.settings import FineSettings, GeolocateSettings
 from wrivinder.geolocate.stage import run_geolocate
+from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.io import read_json, write_json
 from wrivinder.placement import Placement, fit_similarity_2d
 from wrivinder.splat.ply import GaussianCloud, write_ply
@@ -79,9 +81,8 @@ def scene(tmp_path_factory):
     grid_px = np.column_stack([g.ravel() for g in np.meshgrid(np.linspace(0, 120, 5), np.linspace(0, 120, 5))])
     truth = Placement.from_matrix(fit_similarity_2d(grid_px, zenith_to_sat(grid_px)), (120, 120))
     band = 0.35 * 1.6 / s
-    write_json(d / "zenith.json", {"zenith": zen.as_dict(), "ground_band_units": band,
-                                   "camera_height_median_units": 1.6 / s})
-    write_json(d / "footprint.json", {"scale": {"metres_per_unit": s}})
+    ZenithJson(zen, [1.6 / s] * 8, 1.6 / s, band).write(d / "zenith.json", {})
+    FootprintJson(0.25, (120, 120), 30.0, 30.0).write(d / "footprint.json", {"scale": {"metres_per_unit": s}})
 
     # cameras 1.6 m up on a ring; SfM ground points (and some wall points out of the band); splats on the ground
     ang = np.linspace(0, 2 * np.pi, 9)[:-1]

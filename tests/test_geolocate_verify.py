@@ -11,6 +11,7 @@ from wrivinder.geolocate.verify import (
     disputed_scales,
     judge,
 )
+from wrivinder.handoff.dtm_json import DtmJson
 from wrivinder.placement import Placement
 
 GSD = 0.5
@@ -120,10 +121,11 @@ def test_candidates_come_from_every_render_of_dtm_json():
     peak = {**Placement((10, 10), 0, 0.5, (100, 100)).as_dict(), "score": 0.4, "scale_factor": 0.9}
     dtm = {"best": peak, "sources": {"ortho": {"best": peak, "peaks": [peak, peak, peak]},
                                      "splat": {"best": peak, "peaks": []}}}
-    got = candidates_from_dtm(dtm, 3)
+    got = candidates_from_dtm(DtmJson.from_dict(dtm, "dtm.json"), 3)
     assert [(c.source, c.rank) for c in got] == [("ortho", 0), ("ortho", 1), ("ortho", 2), ("splat", 0)]
     assert got[0].scale_factor == 0.9
-    assert [c.source for c in candidates_from_dtm({"best": peak, "peaks": [peak]}, 3)] == ["splat", "splat"]
+    one_render = DtmJson.from_dict({"best": peak, "peaks": [peak]}, "dtm.json")
+    assert [c.source for c in candidates_from_dtm(one_render, 3)] == ["splat", "splat"]
 
 
 def scale_check(outside, band, factor=1.5):

@@ -206,7 +206,7 @@ def test_tiny_depth_model_loads_from_disk_and_gives_a_scale(tmp_path):
     depth = DepthEstimator(weights)(np.zeros((48, 80, 3), np.uint8))
     assert depth.shape == (48, 80) and np.allclose(depth, 3.0, rtol=1e-4)
     settings = MetricSettings(backend="mono_depth", depth_weights=str(weights), depth_min_pairs=10)
-    est = estimate_scale({}, settings, tmp_path / "sparse", tmp_path / "images")
+    est = estimate_scale([], settings, tmp_path / "sparse", tmp_path / "images")
     assert est.method == "mono_depth" and est.details["model"] == "DPTForDepthEstimation"
     # half the points are at z = 4, half at z = 8, all predicted at 3 m: either plane's scale
     assert any(est.metres_per_unit == pytest.approx(s, rel=1e-3) for s in (3 / 4, 3 / 8))
@@ -283,7 +283,7 @@ def test_config_keys_for_the_learned_backends(config):
     assert learned.zenith.segmentation == SegmentationSettings("learned", "/s", 2.0, ("road",))
     assert segmentation_needs_photos(learned)
     with pytest.raises(ValueError, match="mono_depth needs"):
-        estimate_scale({}, MetricSettings(backend="mono_depth"))
+        estimate_scale([], MetricSettings(backend="mono_depth"))
 
 
 def test_weights_without_the_learned_packages_say_how_to_install_them(tmp_path, monkeypatch):

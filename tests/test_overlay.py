@@ -98,7 +98,7 @@ def test_run_overlay_writes_the_png_from_the_stage_files(tmp_path):
                        crs=grid.crs, transform=grid.transform) as ds:
         ds.write(np.moveaxis(rgb, -1, 0))
     pred.to_csv(tmp_path / "cameras_gps.csv", index=False)
-    write_json(tmp_path / "geolocate.json", {"placement": PLACEMENT.as_dict()})
+    write_json(tmp_path / "geolocate.json", {"placement": PLACEMENT.as_dict(), "verdict": "placed", "confidence": 1.0})
     out = tmp_path / "res" / "overlay.png"
     info = run_overlay(sat_path, tmp_path / "cameras_gps.csv", out, geolocate_json=tmp_path / "geolocate.json",
                        scene_root=tmp_path / "scene", ground_truth_csv=tmp_path / "scene" / "cameras_gt.csv",

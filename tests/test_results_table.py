@@ -160,7 +160,8 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
                                dtype="uint8", crs=grid.crs, transform=grid.transform) as ds:
                 ds.write(np.moveaxis(_satellite().rgb, -1, 0))
             _cameras(east_shift=2.0, n=10).to_csv(tmp_path / "results" / scene / "cameras_gps.csv", index=False)
-            write_json(tmp_path / "results" / scene / "models.json", {"placement": PLACEMENT.as_dict()})
+            write_json(tmp_path / "results" / scene / "models.json",
+                       {"placement": PLACEMENT.as_dict(), "verdict": "placed", "confidence": 1.0})
     scenes = {s: {"dataset_type": "Image Density", "source": "mine", "satellite_source": "x"}
               for s in ("with_sat", "no_sat")}
     configfile = _workdir(tmp_path, config, scenes)

@@ -33,9 +33,10 @@ def test_the_scenes_camera_height_comes_before_configs(tmp_path):
     assert camera_height_prior(1.65) == (1.65, "config metric.camera_height_m")
     said = {"camera_height_m": 50.0, "source": "scene.yaml camera_height_m"}
     write_json(tmp_path / "scene.json", {"camera_height": said})
-    estimate = estimate_scale(zenith, MetricSettings(camera_height_m=1.65), scene_json=tmp_path / "scene.json")
+    heights = zenith["camera_heights_units"]
+    estimate = estimate_scale(heights, MetricSettings(camera_height_m=1.65), scene_json=tmp_path / "scene.json")
     assert estimate.metres_per_unit == pytest.approx(25.0)
     assert estimate.details["camera_height_source"] == "scene.yaml camera_height_m"
     write_json(tmp_path / "eye.json", {"camera_height": None})
-    eye = estimate_scale(zenith, MetricSettings(), scene_json=tmp_path / "eye.json")
+    eye = estimate_scale(heights, MetricSettings(), scene_json=tmp_path / "eye.json")
     assert eye.metres_per_unit == pytest.approx(0.825)

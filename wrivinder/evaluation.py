@@ -23,7 +23,9 @@ from .errors import InputError
 from .geodesy import LocalFrame, geodesic_distance_m
 from .geolocate.cameras import POSE_COLUMNS
 from .ground_truth import scene_ground_truth
-from .io import read_json, write_json
+from .handoff.geolocate_json import GeolocateJson
+from .handoff.sfm_json import SfmJson
+from .io import write_json
 from .scene import list_images, load_ground_truth, read_camera_table
 from .world2model import MIN_REGISTERED_FRACTION, camera_centres, world2model
 from .world2model_settings import World2ModelSettings
@@ -157,8 +159,8 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
     """metrics.json's content. ``cameras_gps`` is None for a scene without a satellite tile
     (geolocation was not possible); the ground truth is ``ground_truth_csv`` or EXIF GPS;
     ``models_json`` is the merge of the scene's geolocated SfM models (verdict, coverage)."""
-    sfm = read_json(sfm_json)
-    given, registered = int(sfm["images_given"]), int(sfm["images_registered"])
+    sfm = SfmJson.read(sfm_json)
+    given, registered = sfm.images_given, sfm.images_registered
     truth, truth_source = load_scene_ground_truth(scene_root, ground_truth_csv)
     out = {"scene": scene, "ground_truth": truth is not None, "ground_truth_source": truth_source,
            "images_given": given, "images_registered": registered,
@@ -180,13 +182,13 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
             except ValueError as err:
                 geo["reason"] = str(err)
         if models_json and Path(models_json).is_file():
-            located = read_json(models_json)
-            if located.get("placement") is not None:
-                geo["placement"] = located["placement"]
-            geo["verdict"] = located.get("verdict")
-            geo["confidence"] = located.get("confidence")
-            geo["render_source"] = located.get("source")
-            out["coverage"] = located.get("coverage")
+            located = GeolocateJson.read(models_json, "merge_models")
+            if located.placement is not None:
+                geo["placement"] = located.as_dict()["placement"]
+            geo["verdict"] = located.verdict
+            geo["confidence"] = located.confidence
+            geo["render_source"] = located.source
+            out["coverage"] = located.coverage
     out["geolocation"] = geo
     out["world2model"] = _world2model_section(sparse_dir, truth, given, world2model_settings)
 

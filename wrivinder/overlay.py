@@ -15,8 +15,8 @@ import pandas as pd
 
 from .evaluation import load_predictions, load_scene_ground_truth
 from .geodesy import geodesic_distance_m
-from .io import atomic_path, read_json
-from .placement import Placement
+from .handoff.geolocate_json import GeolocateJson
+from .io import atomic_path
 from .satellite import Satellite, load_satellite
 
 log = logging.getLogger(__name__)
@@ -170,11 +170,11 @@ def placement_outline(geolocate_json) -> np.ndarray | None:
     (or models.json, which carries the largest model's)."""
     if geolocate_json is None or not Path(geolocate_json).is_file():
         return None
-    placement = read_json(geolocate_json).get("placement")
-    if not placement:
+    placement = GeolocateJson.read(geolocate_json, "merge_models").placement
+    if placement is None:
         log.warning("%s has no placement; the overlay has no render outline", geolocate_json)
         return None
-    return Placement.from_dict(placement).outline()
+    return placement.outline()
 
 
 def write_png(path, img: np.ndarray) -> None:

@@ -5,11 +5,10 @@ The zenith stage uses it for a provisional scale (its pixel size), the metric st
 footprint: it sits beside both, so neither stage imports the other."""
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from .io import read_json
+from .handoff.scene_json import camera_height
 
 
 @dataclass
@@ -33,11 +32,7 @@ class ScaleEstimate:
 def camera_height_prior(config_m: float, scene_json=None) -> tuple[float, str]:
     """Metres the cameras stood above the ground, and where that comes from: what the scene
     says (scene.yaml or the photos' XMP, in the scene check's scene.json) before config's."""
-    scene = read_json(scene_json) if scene_json and Path(scene_json).is_file() else {}
-    said = scene.get("camera_height")
-    if said:
-        return float(said["camera_height_m"]), said["source"]
-    return config_m, "config metric.camera_height_m"
+    return camera_height(scene_json) or (config_m, "config metric.camera_height_m")
 
 
 def scale_from_camera_heights(heights_units, prior_m: float, tolerance: float = 0.25) -> ScaleEstimate:

@@ -9,8 +9,9 @@ import cv2
 import numpy as np
 
 from ..errors import StageError
-from ..io import atomic_path, read_json, write_json
-from ..metric.footprint import sat_per_zenith_px
+from ..handoff.dtm_json import DtmJson
+from ..handoff.footprint_json import FootprintJson
+from ..io import atomic_path
 from ..placement import Placement, placement_error
 from ..progress import Progress
 from ..satellite import load_satellite
@@ -170,13 +171,13 @@ def run_dtm(renders: dict, footprint_json, satellite, heatmap_npy, heatmap_png, 
     t0 = time.perf_counter()
     sat = load_satellite(satellite)
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
-    footprint = read_json(footprint_json)
+    footprint = FootprintJson.read(footprint_json)
     results, skipped = {}, {}
     for name in settings.sources:
         if name not in renders:
             continue
         rgba = read_rgba_png(renders[name])
-        sat_per_zen = sat_per_zenith_px(footprint, (rgba.shape[1], rgba.shape[0]), footprint_json)
+        sat_per_zen = footprint.satellite_scale()
         why = unusable_reason(rgba, sat_per_zen, sat.rgb.shape[:2])
         if why:
             skipped[name] = why
@@ -211,7 +212,7 @@ def run_dtm(renders: dict, footprint_json, satellite, heatmap_npy, heatmap_png, 
                           "axes": "scale, rotation, row cell, column cell",
                           "rotations_deg": lead_report["rotations_deg"], "scale_factors": lead_report["scale_factors"]},
               "prior": settings.prior, "seconds": time.perf_counter() - t0}
-    write_json(dtm_json, report)
+    DtmJson.write(dtm_json, report)
     for a in agreement:
         log.info("dtm: %s and %s renders' best placements are %.1f m and %.1f deg apart", *a["sources"],
                  a["distance_m"], a["rotation_deg"])

@@ -3,31 +3,17 @@ frame the geolocation found (x east, y north, z up, metres; a transverse Mercato
 placed render's centre, named in ``georeferenced.json`` by its PROJ string), so COLMAP,
 OpenDroneMap or a 3DGS viewer can use them beside the tile."""
 
-import numpy as np
 import pycolmap
 
-from ..errors import InputError
-from ..geodesy import LocalFrame
-from ..io import atomic_dir, atomic_path, read_json, write_json
+from ..handoff.geolocate_json import GeolocateJson
+from ..io import atomic_dir, atomic_path, write_json
 from ..splat.ply import read_ply, write_ply
 from ..splat.transform import transform_cloud
 
 
-def read_model_to_local(report: dict, geolocate_json) -> tuple[float, np.ndarray, np.ndarray, LocalFrame]:
-    """(scale, rotation, translation, frame) of geolocate.json's model -> local similarity."""
-    try:
-        sim = report["similarity"]
-        frame = sim["local_frame"]
-        return (float(sim["scale_m_per_unit"]), np.asarray(sim["rotation"], float),
-                np.asarray(sim["translation_m"], float),
-                LocalFrame(float(frame["lat0"]), float(frame["lon0"]), float(frame["alt0"])))
-    except (KeyError, TypeError, ValueError) as err:
-        raise InputError(geolocate_json, f"no usable model -> world similarity ({err}); rerun geolocate") from err
-
-
 def run_georeference(sparse_dir, splat_ply, geolocate_json, sparse_out, ply_out, report_out) -> dict:
-    geolocated = read_json(geolocate_json)
-    scale, rotation, translation, frame = read_model_to_local(geolocated, geolocate_json)
+    geolocated = GeolocateJson.read(geolocate_json)
+    scale, rotation, translation, frame = geolocated.model_to_local()
     rec = pycolmap.Reconstruction(str(sparse_dir))
     rec.transform(pycolmap.Sim3d(scale, pycolmap.Rotation3d(rotation), translation))
     with atomic_dir(sparse_out) as tmp:
@@ -40,7 +26,7 @@ def run_georeference(sparse_dir, splat_ply, geolocate_json, sparse_out, ply_out,
                                       "axes": "x east, y north, z up (m); z = 0 on the ground plane"},
               "applied": {"scale_m_per_unit": scale, "rotation": rotation, "translation_m": translation,
                           "maps": "local = scale * rotation @ model + translation"},
-              "verdict": geolocated.get("verdict"),
+              "verdict": geolocated.verdict,
               "cameras": rec.num_reg_images(), "points": rec.num_points3D(), "gaussians": len(cloud)}
     write_json(report_out, report)
     return report

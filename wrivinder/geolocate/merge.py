@@ -33,7 +33,9 @@ import pandas as pd
 from ..errors import InputError
 from ..evaluation import load_predictions
 from ..geodesy import geodesic_distance_m
-from ..io import read_json, write_json
+from ..handoff.geolocate_json import GeolocateJson
+from ..handoff.sfm_json import SfmJson
+from ..io import write_json
 from .cameras import PER_CAMERA_COLUMNS, POSE_COLUMNS, write_cameras_csv, write_cameras_geojson
 from .settings import MergeSettings
 
@@ -80,27 +82,23 @@ def judge_models(own: dict[int, float], links: dict[tuple, list[float]], setting
     return {"confidence": final, "checks": checks}
 
 
-def _read_model(k: int, geolocate_json, cameras_csv) -> tuple[dict, pd.DataFrame]:
-    report = read_json(geolocate_json)
-    if "verdict" not in report or "confidence" not in report:
-        raise InputError(geolocate_json, f"model {k}: no verdict/confidence; rerun the geolocate stage")
-    return report, load_predictions(cameras_csv)
+def _read_model(geolocate_json, cameras_csv) -> tuple[GeolocateJson, pd.DataFrame]:
+    return GeolocateJson.read(geolocate_json), load_predictions(cameras_csv)
 
 
 def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_out, report_out,
                  settings: MergeSettings) -> dict:
     """``geolocate_jsons`` and ``camera_csvs``: one per geolocated model, in sfm.json's model order."""
-    sfm = read_json(sfm_json)
-    models = sfm.get("models") or [{"model": 0, "images_registered": sfm["images_registered"], "geolocated": True}]
-    indices = [m["model"] for m in models if m["geolocated"]]
+    sfm = SfmJson.read(sfm_json)
+    indices = sfm.geolocated_models()
     if len(indices) != len(geolocate_jsons) or len(indices) != len(camera_csvs):
         raise InputError(sfm_json, f"lists {len(indices)} geolocated model(s) but {len(geolocate_jsons)} "
                                    f"geolocation(s) were given; rerun from the sfm stage")
     reports, cameras = {}, {}
     for k, gj, csv in zip(indices, geolocate_jsons, camera_csvs):
-        reports[k], cameras[k] = _read_model(k, gj, csv)
-    own = {k: float(reports[k]["confidence"]) for k in indices}
-    judged = judge_models(own, link_distances(sfm.get("cross_model_pairs", []), cameras,
+        reports[k], cameras[k] = _read_model(gj, csv)
+    own = {k: reports[k].confidence for k in indices}
+    judged = judge_models(own, link_distances(sfm.cross_model_pairs, cameras,
                                                    settings.link_min_inliers), settings)
     verdict = {k: "placed" if judged["confidence"][k] >= settings.min_confidence else "ambiguous" for k in indices}
 
@@ -109,24 +107,23 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
     # a photo in several models: the position from the most trusted of them (the larger on a tie)
     merged = (pd.concat(rows, ignore_index=True).sort_values(["confidence", "model"], ascending=[False, True])
               .drop_duplicates("image").sort_values("image", kind="stable"))
-    given = int(sfm["images_given"])
+    given = sfm.images_given
     placed = int(merged.loc[merged.verdict == "placed", "image"].nunique())
     primary = indices[0]
-    per_model = [{"model": k, "cameras": int(len(cameras[k])), "own_verdict": reports[k]["verdict"],
+    per_model = [{"model": k, "cameras": int(len(cameras[k])), "own_verdict": reports[k].verdict,
                   "own_confidence": own[k], "verdict": verdict[k], "confidence": judged["confidence"][k],
-                  "source": reports[k].get("source"), "placement": reports[k].get("placement")} for k in indices]
+                  "source": reports[k].source, "placement": reports[k].as_dict()["placement"]} for k in indices]
     report = {
         "version": 1,
         "verdict": verdict[primary],
         "confidence": judged["confidence"][primary],
-        "source": reports[primary].get("source"),
-        "placement": reports[primary].get("placement"),
+        "source": reports[primary].source,
+        "placement": reports[primary].as_dict()["placement"],
         "primary_model": primary,
         "coverage": {"images_given": given, "cameras_written": int(len(merged)),
                      "cameras_placed": placed, "fraction_written": len(merged) / given if given else 0.0,
                      "fraction_placed": placed / given if given else 0.0,
-                     "models_found": sfm.get("models_found", [sfm["images_registered"]]),
-                     "min_model_images": sfm.get("min_model_images")},
+                     "models_found": sfm.models_found, "min_model_images": sfm.min_model_images},
         "models": per_model,
         "agreement": {"checks": judged["checks"], "agree_m": settings.agree_m,
                       "link_min_inliers": settings.link_min_inliers},

@@ -12,15 +12,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, StageError
-from ..io import read_json, write_json
-from ..metric.footprint import sat_per_zenith_px
-from ..placement import Placement
+from ..errors import StageError
+from ..handoff.dtm_json import DtmJson
+from ..handoff.footprint_json import FootprintJson
+from ..handoff.zenith_json import ZenithJson
+from ..io import write_json
 from ..satellite import load_satellite
 from ..sfm.model import load_reconstruction, sparse_points
 from ..splat.ply import read_ply
 from ..world2model import camera_centres, camera_rotations
-from ..zenith.frame import ZenithFrame
 from ..zenith.png import read_rgba_png
 from .cameras import (
     cameras_to_wgs84,
@@ -50,32 +50,16 @@ from .verify import (
 log = logging.getLogger(__name__)
 
 
-def read_dtm(dtm_json, zenith_size) -> dict:
-    path = Path(dtm_json)
-    try:
-        dtm = read_json(path)
-        best = Placement.from_dict(dtm["best"])
-    except FileNotFoundError as err:
-        raise InputError(path, "dtm.json not found; run the dtm stage first") from err
-    except (KeyError, TypeError, ValueError) as err:
-        raise InputError(path, f"no usable 'best' placement (centre_px, rotation_deg, scale, zenith_size): "
-                               f"{err}") from err
-    if tuple(best.zenith_size) != tuple(zenith_size):
-        raise InputError(path, f"placement is for a {best.zenith_size[0]}x{best.zenith_size[1]} render but "
-                               f"zenith.json's is {zenith_size[0]}x{zenith_size[1]}; rerun the dtm stage")
-    return dtm
-
-
 def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_dir, splat_ply, satellite,
                   cameras_csv, report_json, settings: GeolocateSettings, zenith_geo_tif=None) -> dict:
     """``renders``: source name -> RGBA PNG in the zenith frame (``splat``: zenith.png,
     ``ortho``: zenith_ortho.png), the renders the placement search ran on. ``zenith_geo_tif``:
     where the chosen render, placed, is written as a GeoTIFF on the tile's grid."""
     t0 = time.perf_counter()
-    zenith_report = read_json(zenith_json)
-    frame = ZenithFrame.from_dict(zenith_report["zenith"])
+    zenith = ZenithJson.read(zenith_json)
+    frame = zenith.frame
     up_model = np.asarray(frame.rotation[2], float)
-    dtm = read_dtm(dtm_json, (frame.width, frame.height))
+    dtm = DtmJson.read(dtm_json, (frame.width, frame.height))
     scale_range, disputed = scale_evidence(dtm, settings.verdict.scale_dispute_ratio)
     candidates = candidates_from_dtm(dtm, settings.verdict.candidates_per_source) \
         + candidates_from_scale_checks(disputed)
@@ -85,9 +69,8 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     best = candidates[0].search
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m(*best.centre_px)))
 
-    footprint = read_json(footprint_json) if footprint_json and Path(footprint_json).is_file() else {}
-    footprint_scale = sat_per_zenith_px(footprint, (frame.width, frame.height), footprint_json) \
-        if "W_px" in footprint else None
+    footprint = FootprintJson.read(footprint_json) if footprint_json and Path(footprint_json).is_file() else None
+    footprint_scale = footprint.satellite_px_per_zenith_px if footprint else None
     matcher = KeypointMatcher(settings.fine.learned_weights) \
         if settings.fine.backend == "learned" and settings.fine.learned_weights else None
     sat_rgba = sat.rgba()
@@ -106,7 +89,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     rec = load_reconstruction(sparse_dir)
     if settings.use_sfm_points:
         xyz, _ = sparse_points(rec)
-        band = float(zenith_report["ground_band_units"])
+        band = zenith.ground_band_units
         means = read_ply(splat_ply).means
         parts.append(sfm_correspondences(xyz, means, frame, placement, alpha, sat.grid, world, band, thr,
                                          settings.nearest_splat_px, settings.max_correspondences, settings.seed))
@@ -121,7 +104,7 @@ def run_geolocate(dtm_json, renders: dict, zenith_json, footprint_json, sparse_d
     centres = camera_centres(rec)
     table = cameras_to_wgs84(centres, fit, camera_rotations(rec), settings.ground_altitude_m)
 
-    footprint_mpu = footprint.get("scale", {}).get("metres_per_unit")
+    footprint_mpu = footprint.metres_per_unit if footprint else None
     residuals = {"all": residual_stats(fit.residuals_m), "inliers": residual_stats(fit.residuals_m[fit.inliers])}
     for kind in ("ground", "sfm"):
         residuals[f"{kind}_inliers"] = residual_stats(fit.residuals_m[fit.inliers & (corr.kind == kind)])

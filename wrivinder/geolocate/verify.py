@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..handoff.dtm_json import DtmJson
 from ..placement import Placement, placement_error
 from .fine import FineResult, refine_placement
 from .settings import FineSettings, VerdictSettings
@@ -56,13 +57,11 @@ class Candidate:
                 "placement": self.placement.as_dict()}
 
 
-def candidates_from_dtm(dtm: dict, per_source: int) -> list[Candidate]:
-    """The best ``per_source`` peaks of every render the search ran on (dtm.json v2), or of
-    the one render of an older dtm.json."""
-    sources = dtm.get("sources") or {dtm.get("source", "splat"): dtm}
+def candidates_from_dtm(dtm: DtmJson, per_source: int) -> list[Candidate]:
+    """The best ``per_source`` peaks of every render the search ran on."""
     out = []
-    for name, found in sources.items():
-        for rank, peak in enumerate([found["best"], *found.get("peaks", [])][:per_source]):
+    for name, found in dtm.renders.items():
+        for rank, peak in enumerate(found.peaks[:per_source]):
             out.append(Candidate(name, rank, Placement.from_dict(peak), float(peak["score"]),
                                  float(peak.get("scale_factor", 1.0))))
     return out
@@ -79,11 +78,11 @@ def disputed_scales(scale_checks: dict, ratio: float) -> dict:
     return {}
 
 
-def scale_evidence(dtm: dict, dispute_ratio: float) -> tuple[list, dict]:
+def scale_evidence(dtm: DtmJson, dispute_ratio: float) -> tuple[list, dict]:
     """From dtm.json: the scale factors the search covered, and :func:`disputed_scales` of its
     renders' wide-scale checks."""
-    checks = {n: r.get("scale_check") for n, r in dtm.get("sources", {}).items()}
-    return dtm.get("heatmap", {}).get("scale_factors") or [1.0], disputed_scales(checks, dispute_ratio)
+    checks = {n: r.scale_check for n, r in dtm.renders.items()}
+    return dtm.scale_factors, disputed_scales(checks, dispute_ratio)
 
 
 def candidates_from_scale_checks(disputed: dict) -> list[Candidate]:

@@ -24,7 +24,9 @@ import pycolmap
 import torch
 
 from ..errors import InputError
-from ..io import read_json, write_json
+from ..handoff.splat_json import held_out_psnr
+from ..handoff.zenith_json import ZenithJson
+from ..io import write_json
 from ..sfm.model import load_reconstruction, sparse_points
 from ..splat.ply import GaussianCloud, read_ply
 from ..splat.rasterize import Camera, rasterize
@@ -220,18 +222,18 @@ def run_ortho(sparse_dir, images_dir, splat_ply, splat_json, zenith_json, png_ou
               settings: OrthoSettings) -> dict:
     """Rule ortho: the mosaic in zenith.json's frame -> zenith_ortho.png and its report."""
     t0 = time.perf_counter()
-    zenith = read_json(zenith_json)
-    frame = ZenithFrame.from_dict(zenith["zenith"])
+    zenith = ZenithJson.read(zenith_json)
+    frame = zenith.frame
     rec = load_reconstruction(sparse_dir)
     xyz, _ = sparse_points(rec)
-    occluders = xyz[frame.model_to_pixel(xyz)[:, 2] > zenith["ground_band_units"]]
-    psnr = read_json(splat_json).get("held_out", {}).get("psnr")
+    occluders = xyz[frame.model_to_pixel(xyz)[:, 2] > zenith.ground_band_units]
+    psnr = held_out_psnr(splat_json)
     splats_occlude = psnr is None or psnr >= settings.splat_occlusion_min_psnr
     if not splats_occlude:
         log.info("ortho: splats' held-out PSNR %.1f dB < %.1f: only SfM points occlude", psnr,
                  settings.splat_occlusion_min_psnr)
     views = load_views(rec, images_dir, read_ply(splat_ply) if splats_occlude else None, occluders, settings)
-    rgba, counts = ortho_mosaic(views, frame, settings, zenith["camera_height_median_units"])
+    rgba, counts = ortho_mosaic(views, frame, settings, zenith.camera_height_median_units)
     write_rgba_png(png_out, rgba)
     seen = counts[rgba[..., 3] > 0]
     report = {"version": 1, "width": frame.width, "height": frame.height, "views": len(views),

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 import torch
 
-from ..io import write_json
+from ..handoff.zenith_json import ZenithJson
 from ..satellite import read_tile_grid
 from ..scale import camera_height_prior, scale_from_camera_heights
 from ..sfm.model import camera_poses, load_reconstruction, sparse_points
@@ -100,14 +100,12 @@ def run_zenith(sparse_dir, splat_ply, satellite, png_out, points_png_out, json_o
                                "framed_points": len(ground),
                                "framed_within_units": settings.frame_radius_heights * cam_height},
               "segmentation": segmentation,
-              "zenith": frame.as_dict(), "camera_height_median_units": cam_height,
-              "camera_heights_units": vertical.camera_heights,
               "provisional_scale": provisional.as_dict(), "pixel_m_target": pixel_m,
               "rendered_gaussians": int(keep.sum()), "of_gaussians": len(cloud),
-              "ground_band_units": settings.ground_band_frac * cam_height,
               "seen_ground_fraction": float(seen.mean()), "coverage": float((alpha > 0.5).mean()),
               "seconds": time.perf_counter() - t0}
-    write_json(json_out, report)
+    handed_on = ZenithJson(frame, vertical.camera_heights.tolist(), cam_height, settings.ground_band_frac * cam_height)
+    report = handed_on.write(json_out, report)
     log.info("zenith: up by %s, %d ground points, %dx%d px at %.3g m, %d Gaussians rendered", vertical.method,
              vertical.ground_mask.sum(), frame.width, frame.height, pixel_m, keep.sum())
     return report
