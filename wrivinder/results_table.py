@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from .io import atomic_path, read_json
+from .handoff import read_record
+from .io import atomic_path
 
 # (column, header, decimals of our figure)
 FIGURES = [("run_time_min", "Run time (min)", 1), ("world2model_m", "World2Model (m)", 2),
@@ -141,7 +142,7 @@ def write_tables(table: pd.DataFrame, csv_path, md_path, tex_path) -> None:
 
 
 def run_results_table(metrics_paths, entries: dict, csv_path, md_path, tex_path) -> pd.DataFrame:
-    table = build_table([read_json(p) for p in metrics_paths], entries)
+    table = build_table([read_record(p, "metrics", ("scene", "summary")) for p in metrics_paths], entries)
     write_tables(table, Path(csv_path), Path(md_path), Path(tex_path))
     return table
 
