@@ -13,6 +13,7 @@ from pathlib import Path
 import pycolmap
 
 from wrivinder.config import WorkflowSettings, read_config, workflow_settings
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.registry import SceneRegistry
 
 REPO = Path(__file__).resolve().parents[1]
@@ -39,9 +40,9 @@ def scene_dir(scene: str, values: dict | None = None) -> Path:
     return root if root.is_absolute() else REPO / root
 
 
-def run_dir(scene: str) -> Path:
-    """Where ``snakemake`` run from the repository root writes the scene's stages (``results/{scene}``)."""
-    return REPO / "results" / scene
+def run_files(scene: str) -> RunFiles:
+    """The files ``snakemake`` run from the repository root writes for the scene (``results/{scene}``)."""
+    return RunFiles(str(REPO / "results" / scene))
 
 
 def machine() -> dict:

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from benchmarks.common import RECORDS, machine, run_files, scene_dir, settings
 from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.settings import DtmSettings
 from wrivinder.dtm.stage import locate
@@ -77,15 +77,15 @@ def variant_settings(base: DtmSettings, overrides: dict, prior=None) -> DtmSetti
 
 
 def score_scene(s: WorkflowSettings, scene: str, variants) -> list[dict]:
-    results = run_dir(scene)
+    run = run_files(scene)
     root = scene_dir(scene)
-    frame = ZenithJson.read(results / "zenith.json").frame
-    centres = camera_centres(load_reconstruction(results / "sparse"))
+    frame = ZenithJson.read(run.zenith_json).frame
+    centres = camera_centres(load_reconstruction(run.sparse))
     sat = load_satellite(root / "satellite.tif")
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)), sat.grid,
                            s.world2model.ransac_max_error_m)
-    rgba = read_rgba_png(results / "zenith.png")
-    sat_per_zen = FootprintJson.read(results / "footprint.json").satellite_scale()
+    rgba = read_rgba_png(run.zenith_png)
+    sat_per_zen = FootprintJson.read(run.footprint_json).satellite_scale()
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
     records = []
     for name in variants:

@@ -33,6 +33,7 @@ from wrivinder.exif import (
     read_orientation,
     read_photo_info,
 )
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.sfm import features as sfm_features
 from wrivinder.sfm import reconstruct as sfm_reconstruct
 from wrivinder.sfm.settings import SfmSettings
@@ -58,13 +59,14 @@ def stored_size_info(path):
 
 def run(images: Path, out: Path, truth: pd.DataFrame, turn_upright: bool) -> dict:
     settings = SfmSettings(threads=1)
+    files = RunFiles(str(out))  # the sfm stage's outputs, as in a run folder
     with contextlib.ExitStack() as stack:
         if not turn_upright:
             stack.enter_context(mock.patch.object(sfm_reconstruct, "upright_folder",
                                                   lambda d, names, work: (Path(d), [])))
             stack.enter_context(mock.patch.object(sfm_features, "read_photo_info", stored_size_info))
-        report = sfm_reconstruct.run_sfm(images, out / "sparse", out / "sfm.json", settings)
-    rec = pycolmap.Reconstruction(str(out / "sparse"))
+        report = sfm_reconstruct.run_sfm(images, files.sparse, files.sfm_json, settings)
+    rec = pycolmap.Reconstruction(files.sparse)
     sizes_agree = sum((rec.cameras[rec.image(i).camera_id].width, rec.cameras[rec.image(i).camera_id].height)
                       == cv2.imread(str(images / rec.image(i).name)).shape[1::-1] for i in rec.reg_image_ids())
     fit = world2model(camera_centres(rec), truth, len(truth), max_error_m=1.0)

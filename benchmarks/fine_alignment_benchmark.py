@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from benchmarks.common import RECORDS, machine, run_files, scene_dir, settings
 from benchmarks.dtm_benchmark import CENTRE_OK_M, ROTATION_OK_DEG
 from wrivinder.config import WorkflowSettings
 from wrivinder.evaluation import (
@@ -50,6 +50,7 @@ from wrivinder.evaluation import (
 )
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.handoff.dtm_json import DtmJson
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.io import write_json
 from wrivinder.placement import Placement, placement_error, wrap_degrees
@@ -96,17 +97,16 @@ class Scene:
     """A scene's inputs, the truth and a runner of the geolocate stage from any start placement."""
 
     def __init__(self, ws: WorkflowSettings, scene: str, tmp: Path):
-        self.results = run_dir(scene)
+        self.run = run = run_files(scene)
         root = scene_dir(scene)
         self.satellite = root / "satellite.tif"
-        missing = [p for p in (self.results / "zenith.png", self.results / "zenith.json",
-                               self.results / "footprint.json", self.results / "sparse",
-                               self.results / "splat.ply", self.satellite, root / "cameras_gt.csv") if not p.exists()]
+        missing = [p for p in (*map(Path, (run.zenith_png, run.zenith_json, run.footprint_json, run.sparse,
+                                           run.splat_ply)), self.satellite, root / "cameras_gt.csv") if not p.exists()]
         if missing:
             raise SystemExit(f"{scene}: missing {', '.join(map(str, missing))} "
                              f"(snakemake --cores 2 results/{scene}/footprint.json)")
-        frame = ZenithJson.read(self.results / "zenith.json").frame
-        centres = camera_centres(load_reconstruction(self.results / "sparse"))
+        frame = ZenithJson.read(run.zenith_json).frame
+        centres = camera_centres(load_reconstruction(run.sparse))
         sat = load_satellite(self.satellite)
         self.truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", list(centres)),
                                     sat.grid, ws.world2model.ransac_max_error_m)
@@ -117,13 +117,11 @@ class Scene:
 
     def geolocate(self, start: Placement, settings) -> tuple[dict, dict]:
         """run_geolocate from ``start``: its report and the cameras' errors."""
-        t = self.tmp
-        write_json(t / "dtm.json", {"best": start.as_dict()})
-        report = run_geolocate(t / "dtm.json", {"splat": self.results / "zenith.png"}, self.results / "zenith.json",
-                               self.results / "footprint.json", self.results / "sparse", self.results / "splat.ply",
-                               self.satellite, t / "cameras_model.csv", t / "geolocate.json",
-                               settings)
-        return report, camera_error(t / "cameras_model.csv", self.gt)
+        t, run = RunFiles(str(self.tmp)), self.run  # the temporary folder stands for the run's dtm and geolocate
+        write_json(t.dtm_json, {"best": start.as_dict()})
+        report = run_geolocate(t.dtm_json, {"splat": run.zenith_png}, run.zenith_json, run.footprint_json, run.sparse,
+                               run.splat_ply, self.satellite, t.cameras_model_csv, t.geolocate_json, settings)
+        return report, camera_error(t.cameras_model_csv, self.gt)
 
     def trial(self, start: Placement, on, off) -> dict:
         t0 = time.perf_counter()
@@ -208,7 +206,7 @@ def score_from_dtm(ws: WorkflowSettings, scene: str, fine_overrides: dict) -> di
     on, off = fine_on_and_off(ws, fine_overrides)
     with tempfile.TemporaryDirectory(prefix=f"fine_{scene}_") as tmp:
         s = Scene(ws, scene, Path(tmp))
-        start = DtmJson.read(s.results / "dtm.json", s.zenith_size).best
+        start = DtmJson.read(s.run.dtm_json, s.zenith_size).best
         row = s.trial(start, on, off)
         truth = s.truth.as_dict()
     b, a = row["before"], row["after"]

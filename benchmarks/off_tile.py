@@ -39,14 +39,13 @@ from wrivinder.errors import InputError, StageError
 from wrivinder.evaluation import geolocation_errors, load_predictions
 from wrivinder.geolocate.stage import run_geolocate
 from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.satellite import read_tile_grid
 from wrivinder.scene import load_ground_truth
 from wrivinder.sfm.model import load_reconstruction
 from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
-
-RENDERS = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
 
 
 def strip_beside(box: tuple, width: int, height: int, need_px: float) -> Window | None:
@@ -67,16 +66,16 @@ def write_strip(tile: Path, window: Window, out: Path) -> None:
             dst.write(src.read(window=window))
 
 
-def cut_tile(ws: WorkflowSettings, run: Path, root: Path, truth_table, margin_m: float, work: Path) -> dict:
+def cut_tile(ws: WorkflowSettings, run: RunFiles, root: Path, truth_table, margin_m: float, work: Path) -> dict:
     """The run's own tile less the ground it shows: {"tile", "record"} or {"skipped", "record"}."""
     tile = root / "satellite.tif"
     grid = read_tile_grid(tile)
-    frame = ZenithJson.read(run / "zenith.json").frame
-    truth = true_placement(frame, camera_centres(load_reconstruction(run / "sparse")), truth_table, grid,
+    frame = ZenithJson.read(run.zenith_json).frame
+    truth = true_placement(frame, camera_centres(load_reconstruction(run.sparse)), truth_table, grid,
                            ws.world2model.ransac_max_error_m)
     outline, margin_px = truth.outline(), margin_m / float(np.mean(grid.ground_sampling_distance_m()))
     box = (*(outline.min(axis=0) - margin_px), *(outline.max(axis=0) + margin_px))
-    footprint = FootprintJson.read(run / "footprint.json")
+    footprint = FootprintJson.read(run.footprint_json)
     need_px = max(footprint.width_px, footprint.height_px) * max(ws.dtm.scales)
     record = {"tile_px": [grid.width, grid.height], "cut_box_px": [round(float(v)) for v in box],
               "render_need_px": round(need_px)}
@@ -85,38 +84,39 @@ def cut_tile(ws: WorkflowSettings, run: Path, root: Path, truth_table, margin_m:
         return {"skipped": f"no strip of the tile beside the true footprint holds {need_px:.0f} px", "record": record}
     record["strip_px"] = [int(window.col_off), int(window.row_off), int(window.width), int(window.height)]
     write_strip(tile, window, work / "satellite_off.tif")
-    return {"tile": work / "satellite_off.tif", "footprint": run / "footprint.json", "record": record}
+    return {"tile": work / "satellite_off.tif", "footprint": run.footprint_json, "record": record}
 
 
-def other_tile(run: Path, tile: Path, work: Path) -> dict:
+def other_tile(run: RunFiles, tile: Path, work: RunFiles) -> dict:
     """Another place's tile, with the run's footprint in that tile's pixels."""
-    FootprintJson.read(run / "footprint.json").in_tile_pixels(tile).write(work / "footprint.json", {})
-    return {"tile": tile, "footprint": work / "footprint.json", "record": {"tile": str(tile)}}
+    FootprintJson.read(run.footprint_json).in_tile_pixels(tile).write(work.footprint_json, {})
+    return {"tile": tile, "footprint": work.footprint_json, "record": {"tile": str(tile)}}
 
 
-def off_tile_run(ws: WorkflowSettings, scene: str, run: Path, margin_m: float, tile: Path | None, work: Path,
+def off_tile_run(ws: WorkflowSettings, scene: str, run: RunFiles, margin_m: float, tile: Path | None, work: Path,
                  reuse_dtm: bool = False) -> dict:
+    """``work``: where the dtm and geolocate stages rerun, as in a run folder of their own."""
     root = scene_dir(scene)
+    out = RunFiles(str(work))
     truth_table = load_ground_truth(root / "cameras_gt.csv", [p.name for p in (root / "images").iterdir()])
     if tile is None:
         name, chosen = f"{scene}_off_tile", cut_tile(ws, run, root, truth_table, margin_m, work)
     else:
-        name, chosen = f"{scene}_on_{tile.parent.name}", other_tile(run, tile, work)
+        name, chosen = f"{scene}_on_{tile.parent.name}", other_tile(run, tile, out)
     record = {"scene": name, "model": 0, **chosen["record"]}
     if "skipped" in chosen:
         return {**record, "skipped": chosen["skipped"]}
-    renders = {source: str(run / file) for source, file in RENDERS.items()}
+    renders = run.renders()
     t0 = time.perf_counter()
     try:
-        if not (reuse_dtm and (work / "dtm.json").is_file()):
-            run_dtm(renders, chosen["footprint"], chosen["tile"], work / "dtm_heatmap.npy", work / "dtm_heatmap.png",
-                    work / "dtm.json", dataclasses.replace(ws.dtm, threads=2))
+        if not (reuse_dtm and Path(out.dtm_json).is_file()):
+            run_dtm(renders, chosen["footprint"], chosen["tile"], out.dtm_heatmap_npy, out.dtm_heatmap_png,
+                    out.dtm_json, dataclasses.replace(ws.dtm, threads=2))
     except (InputError, StageError) as err:  # the stages' refusal (a render larger than the tile): no answer given
         return {**record, "verdict": "refused", "refusal": str(err), "seconds": round(time.perf_counter() - t0)}
-    report = run_geolocate(work / "dtm.json", renders, run / "zenith.json", chosen["footprint"], run / "sparse",
-                           run / "splat.ply", chosen["tile"], work / "cameras_model.csv", work / "geolocate.json",
-                           ws.geolocate)
-    errors = geolocation_errors(load_predictions(work / "cameras_model.csv"), truth_table)
+    report = run_geolocate(out.dtm_json, renders, run.zenith_json, chosen["footprint"], run.sparse, run.splat_ply,
+                           chosen["tile"], out.cameras_model_csv, out.geolocate_json, ws.geolocate)
+    errors = geolocation_errors(load_predictions(out.cameras_model_csv), truth_table)
     check = report["placement_check"]
     return {**record, "cameras": errors["evaluated"], "mean_m": errors["mean_m"], "verdict": report["verdict"],
             "confidence": report["confidence"], "doubts": check.get("doubts", []), "evidence": check["evidence"],
@@ -141,7 +141,8 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             work = args.keep / f"{scene}_{args.tile.parent.name if args.tile else 'cut'}" if args.keep else Path(tmp)
             work.mkdir(parents=True, exist_ok=True)
-            record = off_tile_run(ws, scene, Path(folder), args.margin_m, args.tile, work, args.reuse_dtm)
+            record = off_tile_run(ws, scene, RunFiles(str(Path(folder))), args.margin_m, args.tile, work,
+                                  args.reuse_dtm)
         print(json.dumps(record), flush=True)
         if "skipped" not in record:
             append_record("verdict_calibration.jsonl", {**stamp, **record})

@@ -13,6 +13,7 @@ import tempfile
 from pathlib import Path
 
 from benchmarks.common import RECORDS, git_commit, machine, registry
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.results_table import registry_entry_for_params, run_results_table
 
 
@@ -25,7 +26,7 @@ def main():
     scenes = registry()
     entries = {scene: registry_entry_for_params(scenes.table_entry(scene)) for scene in runs}
     with tempfile.TemporaryDirectory() as tmp:
-        run_results_table([Path(folder) / "metrics.json" for folder in runs.values()], entries,
+        run_results_table([RunFiles(str(Path(folder))).metrics_json for folder in runs.values()], entries,
                           Path(tmp) / "t.csv", Path(tmp) / "t.md", Path(tmp) / "t.tex")
         body = (Path(tmp) / "t.md").read_text()
     m = machine()

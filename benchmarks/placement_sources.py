@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchmarks.common import RECORDS, machine, run_dir, scene_dir, settings
+from benchmarks.common import RECORDS, machine, run_files, scene_dir, settings
 from wrivinder.config import WorkflowSettings
 from wrivinder.dtm.images import resample_tile
 from wrivinder.dtm.ncc import MODES, ncc_score_maps
@@ -32,7 +32,6 @@ from wrivinder.true_placement import true_placement
 from wrivinder.world2model import camera_centres
 from wrivinder.zenith.png import read_rgba_png
 
-SOURCES = {"splat": "zenith.png", "ortho": "zenith_ortho.png"}
 WRONG_BEYOND_M = 5.0
 
 
@@ -57,9 +56,9 @@ def score_source(tile, rgba, truth, base, work_per_sat, work_gsd, settings, back
 
 
 def score_scene(ws: WorkflowSettings, scene: str, root: Path, backends) -> list[dict]:
-    results = run_dir(scene)
-    frame = ZenithJson.read(results / "zenith.json").frame
-    centres = camera_centres(load_reconstruction(results / "sparse"))
+    run = run_files(scene)
+    frame = ZenithJson.read(run.zenith_json).frame
+    centres = camera_centres(load_reconstruction(run.sparse))
     sat = load_satellite(root / "satellite.tif")
     photos = [p.name for p in (root / "images").iterdir()]
     truth = true_placement(frame, centres, load_ground_truth(root / "cameras_gt.csv", photos), sat.grid,
@@ -68,10 +67,10 @@ def score_scene(ws: WorkflowSettings, scene: str, root: Path, backends) -> list[
     gsd = float(np.mean(sat.grid.ground_sampling_distance_m()))
     work_per_sat = gsd / dtm.work_gsd_m
     tile = resample_tile(sat.rgb, work_per_sat)
-    sat_per_zen = FootprintJson.read(results / "footprint.json").satellite_scale()
+    sat_per_zen = FootprintJson.read(run.footprint_json).satellite_scale()
     records = []
-    for source, name in SOURCES.items():
-        rgba = read_rgba_png(results / name)
+    for source, png in run.renders().items():
+        rgba = read_rgba_png(png)
         base = sat_per_zen * work_per_sat
         for backend in backends:
             r = score_source(tile, rgba, truth, base, work_per_sat, dtm.work_gsd_m, dtm, backend)

@@ -19,6 +19,7 @@ from wrivinder.geolocate.settings import VerdictSettings
 from wrivinder.geolocate.verify import Candidate, judge, scale_evidence
 from wrivinder.handoff import read_record
 from wrivinder.handoff.dtm_json import DtmJson
+from wrivinder.handoff.run_files import RunFiles
 from wrivinder.placement import Placement
 
 
@@ -34,9 +35,9 @@ def recorded_candidates(check: dict) -> list[Candidate]:
     return sorted(out, key=lambda c: c.objective, reverse=True)
 
 
-def rejudge(folder: Path, verdict_settings: VerdictSettings) -> dict:
-    report = read_record(folder / "geolocate.json", "geolocate")
-    dtm = DtmJson.from_dict(read_record(folder / "dtm.json", "dtm", ("best",)), folder / "dtm.json")
+def rejudge(run: RunFiles, verdict_settings: VerdictSettings) -> dict:
+    report = read_record(run.geolocate_json, "geolocate")
+    dtm = DtmJson.from_dict(read_record(run.dtm_json, "dtm", ("best",)), run.dtm_json)
     scale_range, disputed = scale_evidence(dtm, verdict_settings.scale_dispute_ratio)
     _, verdict = judge(recorded_candidates(report["placement_check"]), float(report["satellite_gsd_m"]), scale_range,
                        verdict_settings, disputed)
@@ -50,7 +51,7 @@ def main():
     args = parser.parse_args()
     verdict_settings = settings().geolocate.verdict
     for name, folder in (run.split("=", 1) for run in args.runs):
-        r = rejudge(Path(folder), verdict_settings)
+        r = rejudge(RunFiles(str(Path(folder))), verdict_settings)
         e = r["evidence"]
         leads = " ".join(f"{k} {v:.3f}" for k, v in e.get("leads", {}).items())
         print(f"{name:28s} was {r['old'][0]} {r['old'][1]:.2f} -> {r['new'][0]} {r['new'][1]:.2f}  leads {leads}  "

@@ -14,10 +14,11 @@ import json
 from pathlib import Path
 
 from benchmarks.common import append_record, git_commit, machine
+from wrivinder.handoff.run_files import RunFiles
 
 
-def rows_of(run: str, folder: Path) -> list[dict]:
-    dtm = json.loads((folder / "dtm.json").read_text())
+def rows_of(run: str, folder: RunFiles) -> list[dict]:
+    dtm = json.loads(Path(folder.dtm_json).read_text())
     rows = []
     for source, found in dtm.get("sources", {}).items():
         check = found.get("scale_check") or {}
@@ -38,7 +39,7 @@ def main():
     parser.add_argument("runs", nargs="+", help="name=run folder (holding dtm.json)")
     args = parser.parse_args()
     runs = [spec.split("=", 1) for spec in args.runs]
-    rows = [r for run, folder in runs for r in rows_of(run, Path(folder))]
+    rows = [r for run, folder in runs for r in rows_of(run, RunFiles(str(Path(folder))))]
     print("| run | render | band best (x, z) | outside best (x, z) | z ratio | apart | seconds |\n"
           "|---|---|---|---|---|---|---|")
     for r in rows:

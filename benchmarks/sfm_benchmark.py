@@ -15,9 +15,10 @@ import sys
 
 import pycolmap
 
-from benchmarks.common import REPO, append_record, machine, run_dir, scene_dir, settings
+from benchmarks.common import REPO, append_record, machine, run_files, scene_dir, settings
 from wrivinder.ground_truth import scene_ground_truth
 from wrivinder.handoff import read_record
+from wrivinder.handoff import run_files as workflow
 from wrivinder.world2model import camera_centres, world2model
 
 
@@ -28,10 +29,11 @@ def main():
     args = parser.parse_args()
     s = settings()
     for scene in args.scenes:
-        target = f"results/{scene}/sfm.json"
+        target = workflow.run_files(scene).sfm_json  # results/<scene>/sfm.json, relative to the repository
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(args.cores), target], cwd=REPO, check=True)
-        report = read_record(run_dir(scene) / "sfm.json", "sfm")
-        rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
+        run = run_files(scene)
+        report = read_record(run.sfm_json, "sfm")
+        rec = pycolmap.Reconstruction(run.sparse)
         gt, gt_source = scene_ground_truth(scene_dir(scene))
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,
                   "machine": machine(), "command": f"python -m benchmarks.sfm_benchmark {scene}",

@@ -20,10 +20,11 @@ import numpy as np
 import pycolmap
 import torch
 
-from benchmarks.common import RECORDS, REPO, append_record, machine, run_dir, scene_dir
+from benchmarks.common import RECORDS, REPO, append_record, machine, run_files, scene_dir
 from wrivinder.geodesy import LocalFrame
 from wrivinder.ground_truth import scene_ground_truth
 from wrivinder.handoff import read_record
+from wrivinder.handoff import run_files as workflow
 from wrivinder.satellite import load_satellite
 from wrivinder.splat.ply import read_ply
 from wrivinder.splat.rasterize import Camera, rasterize
@@ -33,12 +34,13 @@ from wrivinder.world2model import camera_centres, world2model
 
 def zenith_vs_satellite(scene, gsd_m, out_png, half_m=25.0):
     root = scene_dir(scene)
-    rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
+    run = run_files(scene)
+    rec = pycolmap.Reconstruction(run.sparse)
     gt, _ = scene_ground_truth(root)
     w2m = world2model(camera_centres(rec), gt, len(gt), 1.0)
     frame = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
     sim = w2m.similarity  # local metric = s R model + t
-    cloud = read_ply(run_dir(scene) / "splat.ply")
+    cloud = read_ply(run.splat_ply)
     means = torch.tensor(cloud.means)
     # the camera looks straight down in the local frame: x east, y south (image rows), z down
     cam_from_local = np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])
@@ -76,9 +78,9 @@ def main():
     out = RECORDS
     out.mkdir(parents=True, exist_ok=True)
     for scene in args.scenes:
-        subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", f"results/{scene}/splat.json"], cwd=REPO,
-                       check=True)
-        report = read_record(run_dir(scene) / "splat.json", "splat")
+        subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", workflow.run_files(scene).splat_json],
+                       cwd=REPO, check=True)
+        report = read_record(run_files(scene).splat_json, "splat")
         png = out / f"{scene}_zenith_vs_satellite.png"
         coverage = zenith_vs_satellite(scene, 0.1, png)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),

@@ -15,13 +15,14 @@ import json
 from pathlib import Path
 
 from benchmarks.common import append_record, git_commit, machine
+from wrivinder.handoff.run_files import RunFiles
 
 WRONG_M, RIGHT_M = 10.0, 3.0
 
 
-def placements(scene: str, run: Path) -> list[dict]:
+def placements(scene: str, run: RunFiles) -> list[dict]:
     """One row per geolocated model of the run (a single-model scene gives one)."""
-    metrics = json.loads((run / "metrics.json").read_text())
+    metrics = json.loads(Path(run.metrics_json).read_text())
     geo = metrics["geolocation"]
     models = geo.get("per_model") or [{"model": 0, "verdict": geo.get("verdict"), "mean_m": geo.get("mean_m"),
                                        "cameras": geo.get("evaluated"), "confidence": geo.get("confidence")}]
@@ -41,7 +42,7 @@ def main():
     parser.add_argument("runs", nargs="+", help="scene=run folder (holding metrics.json)")
     args = parser.parse_args()
     runs = [run.split("=", 1) for run in args.runs]
-    rows = [row for scene, folder in runs for row in placements(scene, Path(folder))]
+    rows = [row for scene, folder in runs for row in placements(scene, RunFiles(str(Path(folder))))]
     print("| scene | model | cameras | mean (m) | verdict | confidence |\n|---|---|---|---|---|---|")
     for r in rows:
         mean = "–" if r["mean_m"] is None else f"{r['mean_m']:.2f}"

@@ -11,6 +11,7 @@ Appends to benchmarks/results/zenith.jsonl.
 import datetime
 import json
 import sys
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -20,7 +21,7 @@ from benchmarks.common import (
     RECORDS,
     append_record,
     machine,
-    run_dir,
+    run_files,
     scene_dir,
     settings,
 )
@@ -46,14 +47,14 @@ def truth_spread(gt) -> float:
 
 def side_by_side(scene, root, gt, truth) -> str:
     """zenith.png beside the satellite resampled onto the same pixels through the true similarity."""
-    zenith = json.loads((run_dir(scene) / "zenith.json").read_text())
+    zenith = json.loads(Path(run_files(scene).zenith_json).read_text())
     frame = ZenithFrame.from_dict(zenith["zenith"])
     rows, cols = np.mgrid[0:frame.height, 0:frame.width] + 0.5
     model = frame.pixel_to_model(np.c_[cols.ravel(), rows.ravel()])
     local = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
     lat, lon, _ = local.to_wgs84(truth.apply(model))
     crop = load_satellite(root / "satellite.tif").sample(lon, lat).reshape(rows.shape + (3,))
-    rgba = cv2.cvtColor(cv2.imread(str(run_dir(scene) / "zenith.png"), cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
+    rgba = cv2.cvtColor(cv2.imread(run_files(scene).zenith_png, cv2.IMREAD_UNCHANGED), cv2.COLOR_BGRA2RGBA)
     a = rgba[..., 3:] / 255.0
     render = (rgba[..., :3] * a + 255 * (1 - a)).astype(np.uint8)
     picture = np.concatenate([render, np.full((frame.height, 4, 3), 255, np.uint8), crop], 1)
@@ -68,15 +69,15 @@ def main():
     s = settings()
     for scene in sys.argv[1:]:
         root = scene_dir(scene)
-        rec = pycolmap.Reconstruction(run_dir(scene) / "sparse")
+        run = run_files(scene)
+        rec = pycolmap.Reconstruction(run.sparse)
         gt, gt_source = scene_ground_truth(root)
         truth = world2model(camera_centres(rec), gt, len(gt), s.world2model.ransac_max_error_m).similarity
         true_up = truth.rotation.T @ np.array([0.0, 0.0, 1.0])
         xyz, _ = sparse_points(rec)
         R, centres = camera_poses(rec)
         v = find_vertical(xyz, centres, R, np.random.default_rng(s.seed))
-        height_m, height_source = camera_height_prior(s.metric.camera_height_m,
-                                                      run_dir(scene) / "scene.json")
+        height_m, height_source = camera_height_prior(s.metric.camera_height_m, run.scene_json)
         scale = scale_from_camera_heights(v.camera_heights, height_m, s.metric.height_tolerance)
         record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "machine": machine(),
                   "command": f"python -m benchmarks.zenith_benchmark {scene}", "truth": gt_source,
@@ -90,7 +91,7 @@ def main():
                   "scale_est_m_per_unit": scale.metres_per_unit, "scale_true_m_per_unit": truth.scale,
                   "scale_error": scale.metres_per_unit / truth.scale - 1, "scale_spread": scale.spread,
                   "camera_height_m": height_m, "camera_height_source": height_source}
-        footprint = run_dir(scene) / "footprint.json"
+        footprint = Path(run.footprint_json)
         if footprint.is_file():
             fp = json.loads(footprint.read_text())
             record["footprint_W_m"] = fp["W_m"]
