@@ -137,7 +137,7 @@ def test_metrics_overlay_and_table_rules_on_hand_made_stage_files(tmp_path, conf
     one scene with a satellite tile (geolocated) and one without (World2Model only)."""
     import numpy as np
     import rasterio
-    from test_metrics import _results
+    from test_evaluation import _results
     from test_overlay import PLACEMENT, SIZE, _cameras, _grid, _satellite
 
     from wrivinder.geodesy import LocalFrame
