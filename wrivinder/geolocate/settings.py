@@ -60,7 +60,7 @@ class MergeSettings:
     # (weaker pairs across models were look-alikes 44-64 m apart on a split V2)
     agree_m: float = 30.0
     link_min_inliers: int = 100
-    min_confidence: float = inherited(0.6, "geolocate.verdict.min_confidence")
+    min_confidence: float = inherited(VerdictSettings.min_confidence, "geolocate.verdict.min_confidence")
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from dataclasses import dataclass, field
 
+from ..metric.settings import MetricSettings
 from ..typed_settings import inherited
 
 
@@ -18,7 +19,7 @@ class SegmentationSettings:
 @dataclass(frozen=True)
 class ZenithSettings:
     # the metric stage's prior (unless the scene gives its own), only to pick the pixel size here
-    camera_height_m: float = inherited(1.65, "metric.camera_height_m")
+    camera_height_m: float = inherited(MetricSettings.camera_height_m, "metric.camera_height_m")
     pixel_gsd_fraction: float = 0.5  # zenith pixel = this x satellite ground sampling distance
     default_pixel_m: float = 0.1  # when the scene has no satellite tile
     ground_band_frac: float = 0.35  # render Gaussians within this x camera height of the ground
