@@ -10,18 +10,19 @@ appends one record per (run, render) to benchmarks/results/scale_check.jsonl.
 
 import argparse
 import datetime
-import json
 from pathlib import Path
 
 from benchmarks.common import append_record, git_commit, machine
+from wrivinder.handoff import read_record
+from wrivinder.handoff.dtm_json import DtmJson
 from wrivinder.handoff.run_files import RunFiles
 
 
 def rows_of(run: str, folder: RunFiles) -> list[dict]:
-    dtm = json.loads(Path(folder.dtm_json).read_text())
+    dtm = DtmJson.from_dict(read_record(folder.dtm_json, "dtm", ("best",)), folder.dtm_json)
     rows = []
-    for source, found in dtm.get("sources", {}).items():
-        check = found.get("scale_check") or {}
+    for source, found in dtm.renders.items():
+        check = found.scale_check or {}
         if not check.get("checked"):
             rows.append({"run": run, "source": source, "checked": False})
             continue

@@ -11,10 +11,10 @@ machine, to benchmarks/results/verdict_calibration.jsonl.
 
 import argparse
 import datetime
-import json
 from pathlib import Path
 
 from benchmarks.common import append_record, git_commit, machine
+from wrivinder.handoff import read_record
 from wrivinder.handoff.run_files import RunFiles
 
 WRONG_M, RIGHT_M = 10.0, 3.0
@@ -22,7 +22,7 @@ WRONG_M, RIGHT_M = 10.0, 3.0
 
 def placements(scene: str, run: RunFiles) -> list[dict]:
     """One row per geolocated model of the run (a single-model scene gives one)."""
-    metrics = json.loads(Path(run.metrics_json).read_text())
+    metrics = read_record(run.metrics_json, "metrics", ("geolocation",))
     geo = metrics["geolocation"]
     models = geo.get("per_model") or [{"model": 0, "verdict": geo.get("verdict"), "mean_m": geo.get("mean_m"),
                                        "cameras": geo.get("evaluated"), "confidence": geo.get("confidence")}]

@@ -27,11 +27,12 @@ from benchmarks.common import (
 )
 from wrivinder.geodesy import LocalFrame
 from wrivinder.ground_truth import scene_ground_truth
+from wrivinder.handoff.footprint_json import FootprintJson
+from wrivinder.handoff.zenith_json import ZenithJson
 from wrivinder.satellite import load_satellite
 from wrivinder.scale import camera_height_prior, scale_from_camera_heights
 from wrivinder.sfm.model import camera_poses, sparse_points
 from wrivinder.world2model import camera_centres, world2model
-from wrivinder.zenith.frame import ZenithFrame
 from wrivinder.zenith.vertical import camera_up_prior, find_vertical
 
 
@@ -47,8 +48,7 @@ def truth_spread(gt) -> float:
 
 def side_by_side(scene, root, gt, truth) -> str:
     """zenith.png beside the satellite resampled onto the same pixels through the true similarity."""
-    zenith = json.loads(Path(run_files(scene).zenith_json).read_text())
-    frame = ZenithFrame.from_dict(zenith["zenith"])
+    frame = ZenithJson.read(run_files(scene).zenith_json).frame
     rows, cols = np.mgrid[0:frame.height, 0:frame.width] + 0.5
     model = frame.pixel_to_model(np.c_[cols.ravel(), rows.ravel()])
     local = LocalFrame.centred_on(gt["lat"], gt["lon"], gt["alt"])
@@ -93,9 +93,9 @@ def main():
                   "camera_height_m": height_m, "camera_height_source": height_source}
         footprint = Path(run.footprint_json)
         if footprint.is_file():
-            fp = json.loads(footprint.read_text())
-            record["footprint_W_m"] = fp["W_m"]
-            record["footprint_W_m_true"] = fp["W_m"] / fp["scale"]["metres_per_unit"] * truth.scale
+            fp = FootprintJson.read(footprint)
+            record["footprint_W_m"] = fp.width_m
+            record["footprint_W_m_true"] = fp.width_m / fp.metres_per_unit * truth.scale
             if (root / "satellite.tif").is_file():
                 record["picture"] = side_by_side(scene, root, gt, truth)
         append_record("zenith.jsonl", record)
