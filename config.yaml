@@ -30,6 +30,7 @@ sfm:
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
   abs_pose_min_num_inliers: 15
   two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it)
+  ba_global_ignore_redundant_points: false # true: growing BA without redundant points, all once at the end
   min_registered_fraction: 0.5 # fewer photos in geolocated models is an error, not a silent bad result
   min_model_images: 10         # smaller models than this are not geolocated (each costs a splat and a search)
 

@@ -32,6 +32,7 @@ properties:
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
       two_view_tracks: {type: boolean}
+      ba_global_ignore_redundant_points: {type: boolean}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
       min_model_images: {type: integer, minimum: 3}
   splat:

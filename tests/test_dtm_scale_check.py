@@ -43,3 +43,14 @@ def test_wide_scales_are_even_in_log_scale_and_a_profile_within_the_band_checks_
     assert np.allclose(np.diff(np.log(f)), np.log(2) / 2)
     inside = [{"scale_factor": 1.0, "score": 0.5, "z": 5.0, "centre_px": [0, 0], "rotation_deg": 0.0}]
     assert judge_profile(inside, BAND, SAT_GSD)["checked"] is False
+
+
+def test_a_scale_too_thin_to_match_is_left_out_not_an_error():
+    """A thin strip of ground passes the pixel count, yet erodes to nothing for the gradient
+    channel: that factor is left out of the profile, and the rest is still searched."""
+    rgba = render_like(5)
+    rgba[..., 3] = 0
+    rgba[18:21, 5:55, 3] = 255  # 3 x 50 px of ground
+    sat = (np.clip(textured_tile(7), 0, 1) * 255).astype(np.uint8)
+    profile = scale_profile(sat, None, rgba, 1.0, SAT_GSD, (1.0, 3.0), ROTATIONS, 1.0, "ncc_gradient")
+    assert [p["scale_factor"] for p in profile] == [3.0]

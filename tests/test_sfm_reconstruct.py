@@ -9,7 +9,7 @@ from PIL import Image
 from wrivinder.errors import StageError
 from wrivinder.io import read_json
 from wrivinder.sfm.features import camera_groups
-from wrivinder.sfm.reconstruct import run_sfm
+from wrivinder.sfm.reconstruct import incremental_options, run_sfm
 from wrivinder.sfm.settings import SfmSettings
 from wrivinder.world2model import camera_centres, world2model
 
@@ -49,6 +49,7 @@ def test_unrelated_photos_are_a_clear_error(tmp_path):
 @pytest.mark.parametrize("overrides", [
     {"exhaustive_max_images": 5, "retrieval_k": 4, "sequential_overlap": 3},  # VLAD + sequential pairs
     {"mapper": "global"},  # pycolmap's GLOMAP
+    {"ba_global_ignore_redundant_points": True},  # growing BA without redundant points, then one full BA
 ])
 def test_other_pairing_and_mapper_paths(tiny_scene, tmp_path, overrides):
     report = run_sfm(tiny_scene / "images", tmp_path / "sparse", tmp_path / "sfm.json", SfmSettings(**overrides))
@@ -67,3 +68,11 @@ def test_two_view_tracks_are_triangulated_when_asked(tiny_scene, tmp_path):
         points[keep] = [p.track.length() for p in rec.points3D.values()]
     assert len(points[True]) > len(points[False])
     assert sum(n == 2 for n in points[True]) > sum(n == 2 for n in points[False])
+
+
+def test_mapper_settings_reach_pycolmap():
+    options = incremental_options(SfmSettings(ba_global_ignore_redundant_points=True, two_view_tracks=False,
+                                              abs_pose_min_num_inliers=20, seed=4))
+    assert options.mapper.ba_global_ignore_redundant_points3D
+    assert options.triangulation.ignore_two_view_tracks
+    assert options.mapper.abs_pose_min_num_inliers == 20 and options.mapper.random_seed == 4

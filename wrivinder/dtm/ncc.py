@@ -79,11 +79,15 @@ def channel_weights(backend: str, zenith_rgba: np.ndarray) -> dict:
     return {m: w for m, w in (("chroma", c), ("intensity", (1 - c) / 2), ("gradient", (1 - c) / 2)) if w > 0}
 
 
+class TooLittleGround(ValueError):
+    """The render, as turned and scaled, leaves too little ground to match."""
+
+
 def _channel(t, mode: str):
     """One channel of a warped template and the mask it is matched under."""
     mask = erode(t.mask, 2) if mode == "gradient" else t.mask
     if mask.sum() < 16:
-        raise ValueError("the zenith render covers too little ground to match")
+        raise TooLittleGround("the zenith render covers too little ground to match")
     return _structure(t.rgb, mode), mask
 
 

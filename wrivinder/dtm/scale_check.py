@@ -15,7 +15,7 @@ best rises by chance (V1, a weak scene: x0.55 beat the band by 12 % raw, but not
 import numpy as np
 
 from .images import fill_off_ground, ground_extent, resample_tile
-from .ncc import NccSearch, channel_weights
+from .ncc import NccSearch, TooLittleGround, channel_weights
 
 SAMPLE_EVERY = 7  # every 7th placement of a map enters the z-score's median and spread
 MIN_TEMPLATE_PX = 100  # a scale whose render covers fewer working pixels of ground is not searched
@@ -38,7 +38,7 @@ def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float
                   work_gsd_m: float, backend: str, progress=None) -> list[dict]:
     """The best placement (satellite pixels) at each scale factor, over rotations and centres,
     of a coarse NCC search; factors whose render would be larger than the tile, or too small
-    to match at this resolution, are left out."""
+    to match at this resolution (at any turn), are left out."""
     work_per_sat = sat_gsd_m / work_gsd_m
     tile = resample_tile(sat_rgb, work_per_sat)
     valid = np.ones(sat_rgb.shape[:2], bool) if sat_valid is None else sat_valid
@@ -54,14 +54,19 @@ def scale_profile(sat_rgb, sat_valid, rgba, sat_per_zen: float, sat_gsd_m: float
     for si, factor in enumerate(usable):
         best, where, sample = -np.inf, None, []
         for ri, rotation in enumerate(search.rotations_deg):
-            score = search.score_map(si, ri)
             if progress is not None:
                 progress.update(1)
+            try:
+                score = search.score_map(si, ri)
+            except TooLittleGround:  # a thin render, at this turn and scale, erodes to too little
+                continue
             sample.append(score[score > -1][::SAMPLE_EVERY])  # -1: placements off the tile's ground
             i = int(np.argmax(score))
             if score.flat[i] > best:
                 y, x = np.unravel_index(i, score.shape)
                 best, where = float(score.flat[i]), (x / work_per_sat, y / work_per_sat, float(rotation))
+        if where is None:
+            continue
         sample = np.concatenate(sample)
         spread = float(sample.std()) if sample.size > 1 else 0.0
         z = (best - float(np.median(sample))) / spread if spread > 0 else 0.0

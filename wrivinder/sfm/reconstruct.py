@@ -30,7 +30,8 @@ def _global_mapping(database, images_dir, out: Path, settings: SfmSettings) -> d
     return pycolmap.global_mapping(database, images_dir, out, options)
 
 
-def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
+def incremental_options(settings: SfmSettings) -> pycolmap.IncrementalPipelineOptions:
+    """pycolmap's incremental pipeline options from the sfm settings (the rest are COLMAP's)."""
     options = pycolmap.IncrementalPipelineOptions()
     options.num_threads = settings.threads
     options.random_seed = settings.seed
@@ -39,9 +40,25 @@ def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings)
     options.mapper.init_min_tri_angle = settings.init_min_tri_angle
     options.mapper.init_max_forward_motion = settings.init_max_forward_motion
     options.mapper.abs_pose_min_num_inliers = settings.abs_pose_min_num_inliers
+    options.mapper.ba_global_ignore_redundant_points3D = settings.ba_global_ignore_redundant_points
     options.triangulation.random_seed = settings.seed
     options.triangulation.ignore_two_view_tracks = not settings.two_view_tracks
-    return pycolmap.incremental_mapping(database, images_dir, out, options)
+    return options
+
+
+def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
+    models = pycolmap.incremental_mapping(database, images_dir, out, incremental_options(settings))
+    if settings.ba_global_ignore_redundant_points:  # the points left out while growing are refined once, with all
+        for model in models.values():
+            pycolmap.bundle_adjustment(model, _final_adjustment(settings))
+    return models
+
+
+def _final_adjustment(settings: SfmSettings) -> pycolmap.BundleAdjustmentOptions:
+    options = pycolmap.BundleAdjustmentOptions()
+    options.print_summary = False
+    options.ceres.solver_options.num_threads = settings.threads
+    return options
 
 
 MAPPERS = {"incremental": _incremental_mapping, "global": _global_mapping}  # sfm.mapper -> pycolmap's mapper

@@ -33,6 +33,12 @@ class SfmSettings:
     # Triangulate points seen by only two photos (COLMAP ignores them by default). Where most
     # ground is seen twice (V2), they are what the next photo registers against.
     two_view_tracks: bool = True
+    # True: while the model grows, global bundle adjustment leaves out points that others already
+    # constrain, and one full adjustment of every point follows at the end. Mapping on
+    # synth_area_02 (160 photos) 134 -> 99 s, World2Model 0.041 -> 0.043 m; on V2 no faster. Off:
+    # it moves synth_tiny's model enough to turn its right placement from placed to ambiguous
+    # (benchmarks/README.md, session 16).
+    ba_global_ignore_redundant_points: bool = False
     min_registered_fraction: float = 0.5
     # Models after the largest with at least this many photos are geolocated on their own. Each
     # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).
