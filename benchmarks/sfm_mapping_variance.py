@@ -67,7 +67,8 @@ def main():
     parser.add_argument("--work", default="/tmp/wrivinder_sfm_variance", help="scratch folder (features cached)")
     args = parser.parse_args()
     overrides = parse_overrides(args.set)
-    settings = dataclasses.replace(workflow_settings().sfm, **overrides)
+    ws = workflow_settings()
+    settings = dataclasses.replace(ws.sfm, **overrides)
     root = scene_dir(args.scene)
     images = root / "images"
     names = check_images(images, settings.min_images)
@@ -82,9 +83,10 @@ def main():
         database = tmp / "database.db"
         shutil.copy(features, database)
         matching = match_scene(names, database, tmp, settings, np.random.default_rng(settings.seed))
-        for variant in variants:
-            runs = [map_once(database, images, tmp, dataclasses.replace(settings, **variant, seed=seed), truth, names)
-                    for seed in range(args.runs)]
+        for k, variant in enumerate(variants):
+            runs = [map_once(database, images, tmp / f"run{k}_{seed}",
+                             dataclasses.replace(settings, **variant, seed=seed), truth, len(names),
+                             ws.world2model.ransac_max_error_m) for seed in range(args.runs)]
             for run in runs:
                 print(f"{args.scene} {matching.method} ({matching.pairs} pairs) {variant} seed {run['seed']}: "
                       f"{run['registered']}/{len(names)} registered, World2Model {run['world2model_p67_m']:.3f} m, "
@@ -102,16 +104,17 @@ def main():
                 f.write(json.dumps(record, default=float) + "\n")
 
 
-def map_once(database: Path, images: Path, tmp: Path, settings: SfmSettings, truth, names) -> dict:
-    """One mapping of the matched ``database``: the largest model against the truth, and its seconds."""
-    out = tmp / f"run{len(list(tmp.glob('run*')))}"
+def map_once(database: Path, images: Path, out: Path, settings: SfmSettings, truth, images_given: int,
+             max_error_m: float) -> dict:
+    """One mapping of the matched ``database`` into ``out``: the largest model against the truth,
+    and its seconds."""
     out.mkdir()
     pycolmap.set_random_seed(settings.seed)
     started = time.perf_counter()
     models = map_models(database, images, out, settings)
     seconds = time.perf_counter() - started
     best = max(models.values(), key=lambda m: m.num_reg_images())
-    w = world2model(camera_centres(best), truth, len(names), 5.0)
+    w = world2model(camera_centres(best), truth, images_given, max_error_m)
     residuals = np.array(list(w.residuals_m.values()))
     return {"seed": settings.seed, "registered": best.num_reg_images(), "models": sorted(
         (m.num_reg_images() for m in models.values()), reverse=True), "world2model_p67_m": w.p67_m,

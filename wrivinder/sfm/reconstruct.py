@@ -49,8 +49,9 @@ def incremental_options(settings: SfmSettings) -> pycolmap.IncrementalPipelineOp
 def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
     models = pycolmap.incremental_mapping(database, images_dir, out, incremental_options(settings))
     if settings.ba_global_ignore_redundant_points:  # the points left out while growing are refined once, with all
+        final = _final_adjustment(settings)
         for model in models.values():
-            pycolmap.bundle_adjustment(model, _final_adjustment(settings))
+            pycolmap.bundle_adjustment(model, final)
     return models
 
 
