@@ -31,6 +31,8 @@ sfm:
   abs_pose_min_num_inliers: 15
   two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it)
   ba_global_ignore_redundant_points: false # true: growing BA without redundant points, all once at the end
+  ground_resection: true       # pose left-out photos as leaves on the ground their registered neighbours see
+  ground_resection_rounds: 5   # ... a leaf can be the neighbour of a photo in the next round
   min_registered_fraction: 0.5 # fewer photos in geolocated models is an error, not a silent bad result
   min_model_images: 10         # smaller models than this are not geolocated (each costs a splat and a search)
 

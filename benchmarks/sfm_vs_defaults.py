@@ -52,8 +52,10 @@ def plain_defaults(images_dir: Path, work: Path, threads: int) -> tuple[list, di
     return sorted(models.values(), key=lambda m: -m.num_reg_images()), seconds
 
 
-def score_models(models, gt, images_given: int, min_images: int, max_error_m: float, seed: int) -> list[dict]:
-    """Photos and World2Model p67 (all residuals, not the 67 %-registered rule) per model."""
+def score_models(models, gt, images_given: int, min_images: int, max_error_m: float, seed: int,
+                 leaves=()) -> list[dict]:
+    """Photos and World2Model p67 (all residuals, not the 67 %-registered rule) per model, with
+    the residual of each photo in ``leaves`` (names posed on the ground after the mapping)."""
     out = []
     for model in models:
         if model.num_reg_images() < min_images:
@@ -65,6 +67,9 @@ def score_models(models, gt, images_given: int, min_images: int, max_error_m: fl
                 residuals = np.array(list(w2m.residuals_m.values()))
                 row.update(p67_m=float(np.percentile(residuals, 67)), max_m=float(residuals.max()),
                            inliers=w2m.inliers)
+                posed = {name: r for name, r in w2m.residuals_m.items() if name in leaves}
+                if posed:
+                    row["ground_posed_residual_m"] = posed
             except ValueError as err:  # too few photos with truth, or no similarity fits
                 row.update(p67_m=None, note=str(err))
         out.append(row)
@@ -90,13 +95,14 @@ def main():
                 if side == "ours":
                     run = reconstruct(root / "images", Path(work), settings)
                     models, seconds = run.models, run.seconds
+                    leaves = {leaf.image for leaf in run.leaves}
                     pairs = {"pairs": run.matching.pairs, "pair_selection": run.matching.method,
-                             "pair_rounds": run.matching.rounds}
+                             "pair_rounds": run.matching.rounds, "ground_posed": len(leaves)}
                 else:
                     models, seconds = plain_defaults(root / "images", Path(work), args.threads)
-                    pairs = {"pair_selection": "exhaustive"}
+                    leaves, pairs = set(), {"pair_selection": "exhaustive"}
             scored = score_models(models, gt, images_given, settings.min_images,
-                                  ws.world2model.ransac_max_error_m, ws.seed)
+                                  ws.world2model.ransac_max_error_m, ws.seed, leaves)
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "side": side,
                       "machine": machine(), "command": f"python -m benchmarks.sfm_vs_defaults {scene} --only {side}",
                       "images_given": images_given, "ground_truth": gt_source,

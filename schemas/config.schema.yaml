@@ -33,6 +33,8 @@ properties:
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
       two_view_tracks: {type: boolean}
       ba_global_ignore_redundant_points: {type: boolean}
+      ground_resection: {type: boolean}
+      ground_resection_rounds: {type: integer, minimum: 1}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
       min_model_images: {type: integer, minimum: 3}
   splat:

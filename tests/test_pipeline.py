@@ -82,7 +82,7 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert metrics["mean_m"] < MEAN_ERROR_BOUND_M and metrics["p67_m"] < 1.5 * MEAN_ERROR_BOUND_M, metrics
     gps = (results / "cameras_gps.csv").read_text().splitlines()
     assert gps[0] == ("image,lat,lon,alt,height_above_ground_m,heading_deg,pitch_deg,roll_deg,"
-                      "model,verdict,confidence") and len(gps) == 13
+                      "model,posed_by,verdict,confidence") and len(gps) == 13
     assert {line.split(",")[8] for line in gps[1:]} == {"0"}
     assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0  # 0.36 m measured
     # Catches a broken angle convention (mirror, swapped axes, 90/180 degrees), not sub-pixel

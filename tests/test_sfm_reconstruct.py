@@ -17,6 +17,7 @@ from wrivinder.world2model import camera_centres, world2model
 def test_tiny_scene_registers_all_photos_accurately(tiny_sfm, tiny_scene):
     out, report = tiny_sfm
     assert report["images_registered"] == report["images_given"] == 12
+    assert report["ground_posed"] == []  # the mapper registered every photo: nothing left to pose
     assert report["mean_reprojection_error_px"] < 1.0
     assert report["cameras"][0]["focal_source"] == "exif" and len(report["cameras"]) == 1
     assert read_json(out / "sfm.json")["version"] == 1

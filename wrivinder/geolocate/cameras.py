@@ -37,8 +37,9 @@ from .correspond import Correspondences
 log = logging.getLogger(__name__)
 
 POSE_COLUMNS = ("height_above_ground_m", "heading_deg", "pitch_deg", "roll_deg")
-# what a merged camera table carries beside image,lat,lon,alt and the pose (geolocate/merge.py)
-PER_CAMERA_COLUMNS = ("model", "verdict", "confidence")
+# what a merged camera table carries beside image,lat,lon,alt and the pose (geolocate/merge.py);
+# posed_by: "mapper" (COLMAP registered the photo) or "ground" (posed after it, sfm/ground_resection.py)
+PER_CAMERA_COLUMNS = ("model", "posed_by", "verdict", "confidence")
 
 
 @dataclass

@@ -22,7 +22,7 @@ with no verified pair to another keeps its own. The verdict follows the confiden
 (``min_confidence``); models linked by no pair neither confirm nor contradict each other.
 
 sfm.json + each model's geolocate.json and cameras_model.csv
--> cameras_gps.csv (image,lat,lon,alt,model,verdict,confidence), cameras.geojson, models.json
+-> cameras_gps.csv (image,lat,lon,alt,pose,model,posed_by,verdict,confidence), cameras.geojson, models.json
 """
 
 import logging
@@ -102,7 +102,8 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
                                                    settings.link_min_inliers), settings)
     verdict = {k: "placed" if judged["confidence"][k] >= settings.min_confidence else "ambiguous" for k in indices}
 
-    rows = [table.assign(model=k, verdict=verdict[k], confidence=round(judged["confidence"][k], 4))
+    rows = [table.assign(model=k, posed_by=table.image.isin(sfm.ground_posed).map({True: "ground", False: "mapper"}),
+                         verdict=verdict[k], confidence=round(judged["confidence"][k], 4))
             for k, table in cameras.items()]
     # a photo in several models: the position from the most trusted of them (the larger on a tie)
     merged = (pd.concat(rows, ignore_index=True).sort_values(["confidence", "model"], ascending=[False, True])
@@ -122,6 +123,7 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
         "primary_model": primary,
         "coverage": {"images_given": given, "cameras_written": int(len(merged)),
                      "cameras_placed": placed, "fraction_written": len(merged) / given if given else 0.0,
+                     "cameras_posed_on_ground": int((merged.posed_by == "ground").sum()),
                      "fraction_placed": placed / given if given else 0.0,
                      "models_found": sfm.models_found, "min_model_images": sfm.min_model_images},
         "models": per_model,

@@ -14,6 +14,7 @@ class SfmJson:
     cross_model_pairs: list[dict]
     models_found: list[int]  # photos in each model the mapper found
     min_model_images: int | None
+    ground_posed: frozenset  # photos posed on their neighbours' ground after the mapping
 
     @classmethod
     def read(cls, path) -> "SfmJson":
@@ -21,7 +22,8 @@ class SfmJson:
         registered = int(values["images_registered"])
         models = values.get("models") or [{"model": 0, "images_registered": registered, "geolocated": True}]
         return cls(int(values["images_given"]), registered, models, values.get("cross_model_pairs", []),
-                   values.get("models_found", [registered]), values.get("min_model_images"))
+                   values.get("models_found", [registered]), values.get("min_model_images"),
+                   frozenset(leaf["image"] for leaf in values.get("ground_posed", [])))
 
     def geolocated_models(self) -> list[int]:
         return [m["model"] for m in self.models if m["geolocated"]]

@@ -29,6 +29,9 @@ from .pairs import (
 )
 from .settings import SfmSettings
 
+# a pair is verified from this many two-view inliers (COLMAP's default, which the stage keeps)
+MIN_VERIFIED_INLIERS = pycolmap.TwoViewGeometryOptions().min_num_inliers
+
 
 @dataclass
 class MatchReport:
@@ -82,8 +85,7 @@ def pair_inliers(database) -> list[tuple[str, str, int]]:
 
 def verified_pairs(database) -> set[tuple[str, str]]:
     """Name pairs (sorted) whose two-view geometry passed verification."""
-    minimum = _verification(0).min_num_inliers
-    return {(a, b) if a < b else (b, a) for a, b, n in pair_inliers(database) if n >= minimum}
+    return {(a, b) if a < b else (b, a) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS}
 
 
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:

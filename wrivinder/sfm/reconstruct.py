@@ -15,7 +15,8 @@ from ..io import atomic_dir, write_json
 from ..progress import Progress
 from ..scene import check_images
 from .features import extract
-from .matching import MatchReport, match_scene, verified_pairs
+from .ground_resection import LeafPhoto, pose_left_out
+from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, verified_pairs
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .upright import upright_folder
@@ -90,6 +91,7 @@ class SfmRun:
     matching: MatchReport
     verified_pairs: int
     cross_pairs: list[dict]  # verified photo pairs across models (``models.cross_model_pairs``)
+    leaves: list[LeafPhoto]  # photos posed on the ground after the mapping (``ground_resection``)
     turned: list[str]  # photos turned upright from their EXIF orientation
     seconds: dict
 
@@ -128,8 +130,16 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
                          f"overlap among {len(names)} photos)")
     log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
              seconds["mapping"])
+    leaves = []
+    if settings.ground_resection:
+        t = time.perf_counter()
+        leaves = pose_left_out(models, database, MIN_VERIFIED_INLIERS, settings.abs_pose_min_num_inliers,
+                               settings.ground_resection_rounds, settings.seed)
+        seconds["ground_resection"] = time.perf_counter() - t
+        log.info("ground resection: %d left-out photo(s) posed on their neighbours' ground in %.1f s",
+                 len(leaves), seconds["ground_resection"])
     cross = cross_model_pairs(database, models)
-    return SfmRun(names, models, cameras, matching, verified, cross, turned, seconds)
+    return SfmRun(names, models, cameras, matching, verified, cross, leaves, turned, seconds)
 
 
 def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels_out=None) -> dict:
@@ -166,6 +176,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels
               "models_found": [m.num_reg_images() for m in run.models], "models": models,
               "min_model_images": settings.min_model_images,
               "images_in_geolocated_models": in_geolocated, "cross_model_pairs": run.cross_pairs,
+              "ground_posed": [leaf.as_dict() for leaf in run.leaves],
               "pairs": run.matching.pairs, "pair_selection": run.matching.method,
               "pair_rounds": run.matching.rounds, "prepass_pairs": run.matching.prepass_pairs,
               "prepass_verified": run.matching.prepass_verified, "verified_pairs": run.verified_pairs,

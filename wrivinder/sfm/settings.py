@@ -39,6 +39,10 @@ class SfmSettings:
     # it moves synth_tiny's model enough to turn its right placement from placed to ambiguous
     # (benchmarks/README.md, session 16).
     ba_global_ignore_redundant_points: bool = False
+    # Photos the mapper left out, posed as leaves on the ground their registered neighbours see
+    # (sfm/ground_resection.py): on V2 126 -> 139 of 150 photos, World2Model unchanged.
+    ground_resection: bool = True
+    ground_resection_rounds: int = 5
     min_registered_fraction: float = 0.5
     # Models after the largest with at least this many photos are geolocated on their own. Each
     # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).

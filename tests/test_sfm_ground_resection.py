@@ -1,0 +1,69 @@
+"""Left-out photos posed on the ground their registered neighbours see: exact geometry built
+in memory, and photos of the tiny scene taken out of its model and posed back."""
+
+import numpy as np
+import pycolmap
+import pytest
+from ground_helpers import ground, surface_scene
+
+from wrivinder.sfm.ground_plane import ground_patch, model_up
+from wrivinder.sfm.ground_resection import correspondences, pose_from_ground, pose_left_out
+from wrivinder.sfm.matching import MIN_VERIFIED_INLIERS
+from wrivinder.sfm.reconstruct import reconstruct
+from wrivinder.sfm.settings import SfmSettings
+
+
+def test_a_photo_that_sees_only_untriangulated_ground_is_posed_on_it():
+    rng = np.random.default_rng(0)
+    rec, true_pose, left_pixels, matches = surface_scene(ground, rng)
+    up = model_up(rec, rng)
+    assert up @ [0, 0, 1] > np.cos(np.radians(0.5))  # the zenith stage's vertical, not the photos' mean up
+    patch = ground_patch(rec, 1, [2], up, rng)
+    assert patch is not None and abs(patch.height - 1.6) < 0.01
+    corr = correspondences(rec, [(1, matches)], lambda image_id: patch)
+    assert len(corr.keypoints) > 0.8 * len(matches) and (corr.point_ids < 0).all()  # none was a model point
+    pose, inliers = pose_from_ground(left_pixels[corr.keypoints], corr.points, rec.cameras[1], 15)
+    centre = -pose.rotation.matrix().T @ pose.translation
+    true_centre = -true_pose.rotation.matrix().T @ true_pose.translation
+    assert np.linalg.norm(centre - true_centre) < 0.02 and inliers.mean() > 0.95
+
+
+def test_too_few_correspondences_pose_nothing():
+    rng = np.random.default_rng(2)
+    rec, _, left_pixels, matches = surface_scene(ground, rng)
+    patch = ground_patch(rec, 1, [2], model_up(rec, rng), rng)
+    corr = correspondences(rec, [(1, matches[:10])], lambda image_id: patch)
+    assert pose_from_ground(left_pixels[corr.keypoints], corr.points, rec.cameras[1], 15) is None
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tiny_scene, tmp_path_factory):
+    """The tiny scene's SfM without the resection, with its database kept."""
+    work = tmp_path_factory.mktemp("sfm_work")
+    return reconstruct(tiny_scene / "images", work, SfmSettings(threads=1, ground_resection=False)), work
+
+
+@pytest.mark.parametrize("name", ["IMG_0001.jpg", "IMG_0006.jpg", "IMG_0012.jpg"])
+def test_a_photo_taken_out_of_the_tiny_model_is_posed_back_where_it_was(tiny_run, name):
+    run, work = tiny_run
+    model = pycolmap.Reconstruction(run.models[0])
+    image = model.find_image_with_name(name)
+    image_id, before = image.image_id, image.projection_center()
+    for point_id in {p.point3D_id for p in image.points2D if p.has_point3D()}:
+        model.delete_point3D(point_id)  # its ground is now seen by one registered photo at most
+    model.deregister_frame(image.frame_id)
+    leaves = pose_left_out([model], work / "database.db", MIN_VERIFIED_INLIERS, 15, 5, 0)
+    assert [leaf.image for leaf in leaves] == [name]
+    assert leaves[0].cast_on_ground > 0.5 * leaves[0].correspondences  # posed on cast ground, not old points
+    spacing = np.median([np.linalg.norm(model.image(i).projection_center() - before)
+                         for i in model.reg_image_ids() if i != image_id])
+    assert np.linalg.norm(model.image(image_id).projection_center() - before) < 0.01 * spacing
+    assert model.num_reg_images() == 12
+
+
+def test_a_complete_model_is_left_as_it_is(tiny_run):
+    run, work = tiny_run
+    model = pycolmap.Reconstruction(run.models[0])
+    points = model.num_points3D()
+    assert pose_left_out([model], work / "database.db", MIN_VERIFIED_INLIERS, 15, 5, 0) == []
+    assert model.num_points3D() == points and model.num_reg_images() == 12
