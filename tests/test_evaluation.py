@@ -173,6 +173,7 @@ def test_cameras_of_several_models_are_scored_each_and_together(tmp_path):
     (models_bench / "geolocate.tsv").write_text("s\th:m:s\n20\t0:00:20\n")
     predicted = pd.concat([_offset(truth.iloc[:5], (1.0, 0.0)).assign(model=0, verdict="placed", confidence=1.0),
                            _offset(truth.iloc[5:], (0.0, 4.0)).assign(model=1, verdict="ambiguous", confidence=0.3)])
+    predicted["posed_by"] = ["mapper"] * 4 + ["ground"] * 4  # im004 of model 0 and model 1's three
     predicted.to_csv(res / "cameras_gps.csv", index=False)
     coverage = {"images_given": 9, "cameras_written": 8, "cameras_placed": 5, "fraction_written": 8 / 9,
                 "fraction_placed": 5 / 9, "models_found": [5, 3, 1]}
@@ -187,5 +188,8 @@ def test_cameras_of_several_models_are_scored_each_and_together(tmp_path):
     assert per_model[1]["mean_m"] == pytest.approx(4.0, abs=1e-3)
     assert per_model[1]["verdict"] == "ambiguous" and per_model[1]["cameras"] == 3
     assert per_model[1]["confidence"] == pytest.approx(0.3)
+    by_posing = geo["by_posing"]
+    assert by_posing["mapper"]["cameras"] == 4 and by_posing["mapper"]["mean_m"] == pytest.approx(1.0, abs=1e-3)
+    assert by_posing["ground"]["mean_m"] == pytest.approx((1.0 + 3 * 4.0) / 4, abs=1e-3)
     assert m["coverage"]["cameras_placed"] == 5 and m["summary"]["coverage"] == pytest.approx(8 / 9)
     assert m["seconds"]["geolocate"] == pytest.approx(50.0)  # the second model's stages count in the run time

@@ -16,10 +16,7 @@ from wrivinder.sfm.settings import SfmSettings
 def test_a_photo_that_sees_only_untriangulated_ground_is_posed_on_it():
     rng = np.random.default_rng(0)
     rec, true_pose, left_pixels, matches = surface_scene(ground, rng)
-    up = model_up(rec, rng)
-    assert up @ [0, 0, 1] > np.cos(np.radians(0.5))  # the zenith stage's vertical, not the photos' mean up
-    patch = ground_patch(rec, 1, [2], up, rng)
-    assert patch is not None and abs(patch.height - 1.6) < 0.01
+    patch = ground_patch(rec, 1, [2], model_up(rec, rng), rng)  # its own checks: test_sfm_ground_plane.py
     corr = correspondences(rec, [(1, matches)], lambda image_id: patch)
     assert len(corr.keypoints) > 0.8 * len(matches) and (corr.point_ids < 0).all()  # none was a model point
     pose, inliers = pose_from_ground(left_pixels[corr.keypoints], corr.points, rec.cameras[1], 15)

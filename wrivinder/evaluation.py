@@ -134,23 +134,38 @@ def _world2model_section(sparse_dir, truth, images_given, settings: World2ModelS
     return section
 
 
+def _group_errors(rows: pd.DataFrame, truth: pd.DataFrame) -> dict:
+    try:
+        errors = geolocation_errors(rows[["image", "lat", "lon", "alt"]], truth)
+    except ValueError as err:
+        return {"reason": str(err)}
+    return {key: errors[key] for key in ("evaluated", "mean_m", "p67_m", "centroid_m")}
+
+
+def _camera_table(cameras_gps) -> pd.DataFrame:
+    table = pd.read_csv(cameras_gps)
+    table["image"] = table["image"].astype(str)
+    return table
+
+
 def per_model_errors(cameras_gps, truth: pd.DataFrame) -> list[dict]:
     """The errors of each SfM model's cameras on their own (cameras_gps.csv's ``model`` column)."""
-    table = pd.read_csv(cameras_gps)
+    table = _camera_table(cameras_gps)
     if "model" not in table.columns:
         return []
-    table["image"] = table["image"].astype(str)
-    out = []
-    for k, rows in table.groupby("model"):
-        entry = {"model": int(k), "cameras": int(len(rows)), "verdict": str(rows["verdict"].iloc[0]),
-                 "confidence": float(rows["confidence"].iloc[0]) if "confidence" in rows else None}
-        try:
-            errors = geolocation_errors(rows[["image", "lat", "lon", "alt"]], truth)
-            entry.update({key: errors[key] for key in ("evaluated", "mean_m", "p67_m", "centroid_m")})
-        except ValueError as err:
-            entry["reason"] = str(err)
-        out.append(entry)
-    return out
+    return [{"model": int(k), "cameras": int(len(rows)), "verdict": str(rows["verdict"].iloc[0]),
+             "confidence": float(rows["confidence"].iloc[0]) if "confidence" in rows else None,
+             **_group_errors(rows, truth)} for k, rows in table.groupby("model")]
+
+
+def errors_by_posing(cameras_gps, truth: pd.DataFrame) -> dict:
+    """The errors of the photos SfM's mapper registered and of those posed after it on their
+    neighbours' ground, apart (cameras_gps.csv's ``posed_by`` column)."""
+    table = _camera_table(cameras_gps)
+    if "posed_by" not in table.columns:
+        return {}
+    return {str(how): {"cameras": int(len(rows)), **_group_errors(rows, truth)}
+            for how, rows in table.groupby("posed_by")}
 
 
 def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None, ground_truth_csv=None,
@@ -179,6 +194,7 @@ def scene_metrics(scene: str, sfm_json, sparse_dir, scene_root, cameras_gps=None
             try:
                 geo.update(geolocation_errors(predicted, truth))
                 geo["per_model"] = per_model_errors(cameras_gps, truth)
+                geo["by_posing"] = errors_by_posing(cameras_gps, truth)
             except ValueError as err:
                 geo["reason"] = str(err)
         if models_json and Path(models_json).is_file():
