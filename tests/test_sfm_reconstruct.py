@@ -18,6 +18,7 @@ def test_tiny_scene_registers_all_photos_accurately(tiny_sfm, tiny_scene):
     out, report = tiny_sfm
     assert report["images_registered"] == report["images_given"] == 12
     assert report["ground_posed"] == []  # the mapper registered every photo: nothing left to pose
+    assert (out / "sparse" / "ground_posed.txt").read_text() == ""  # beside the model, for the later stages
     assert report["mean_reprojection_error_px"] < 1.0
     assert report["cameras"][0]["focal_source"] == "exif" and len(report["cameras"]) == 1
     assert read_json(out / "sfm.json")["version"] == 1

@@ -4,6 +4,7 @@ verified photo pairs that link models (read back from the SfM database)."""
 import pycolmap
 from helpers import reconstruction_with_centres
 
+from wrivinder.sfm.model import ground_posed_images
 from wrivinder.sfm.reconstruct import reconstruct
 from wrivinder.sfm.settings import SfmSettings
 from wrivinder.sfm.submodels import (
@@ -23,12 +24,13 @@ def test_only_models_beside_the_largest_with_enough_photos_are_written(tmp_path)
     models = [_model([f"a{i}" for i in range(8)]), _model(["b0", "b1", "b2"]), _model([f"c{i}" for i in range(5)])]
     chosen = models_to_geolocate(models, min_images=4)
     assert chosen == [0, 2]
-    write_submodels(models, chosen, tmp_path / "submodels")
+    write_submodels(models, chosen, tmp_path / "submodels", {2: ["c4"]})
     assert sorted(p.name for p in (tmp_path / "submodels").iterdir()) == ["2"]
     assert model_image_names(pycolmap.Reconstruction(tmp_path / "submodels" / "2")) == [f"c{i}" for i in range(5)]
+    assert ground_posed_images(tmp_path / "submodels" / "2") == {"c4"}  # travels with the model
     overlapping = [models[0], _model(["a5", "a6", "a7", "d0", "d1"]), _model(["e0", "e1", "e2", "e3"])]
     assert models_to_geolocate(overlapping, min_images=4) == [0, 2]  # model 1 adds only 2 new photos
-    write_submodels(models, [0], tmp_path / "none")
+    write_submodels(models, [0], tmp_path / "none", {})
     assert (tmp_path / "none").is_dir() and not list((tmp_path / "none").iterdir())
 
 

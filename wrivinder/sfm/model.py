@@ -11,6 +11,28 @@ import pycolmap
 
 from ..errors import InputError
 
+# Beside the COLMAP files: the photos posed after the mapping on their neighbours' ground
+# (sfm/ground_resection.py), a name a line. They have a position, but their poses were not
+# adjusted with the others, so the stages that build the scene from the photos (the splats, the
+# ground mosaic) leave them out: on V2, training the splats on them too took the other photos'
+# cameras from 0.057 to 0.101 m mean (benchmarks/README.md, session 17).
+GROUND_POSED_FILE = "ground_posed.txt"
+
+
+def write_ground_posed(model_dir, names) -> None:
+    (Path(model_dir) / GROUND_POSED_FILE).write_text("".join(f"{name}\n" for name in sorted(names)))
+
+
+def ground_posed_images(model_dir) -> frozenset:
+    path = Path(model_dir) / GROUND_POSED_FILE
+    return frozenset(path.read_text().split()) if path.is_file() else frozenset()
+
+
+def view_image_ids(rec: pycolmap.Reconstruction, leave_out=frozenset()) -> list[int]:
+    """The registered photos (ids, by name) to build the scene from: all but ``leave_out`` (names)."""
+    by_name = sorted(rec.reg_image_ids(), key=lambda i: rec.image(i).name)
+    return [i for i in by_name if rec.image(i).name not in leave_out]
+
 
 def load_reconstruction(sparse_dir) -> pycolmap.Reconstruction:
     sparse_dir = Path(sparse_dir)

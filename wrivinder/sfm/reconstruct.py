@@ -17,6 +17,7 @@ from ..scene import check_images
 from .features import extract
 from .ground_resection import LeafPhoto, pose_left_out
 from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, verified_pairs
+from .model import write_ground_posed
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .upright import upright_folder
@@ -161,10 +162,12 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels
                              f"({in_geolocated / len(names):.0%}) in models of at least {settings.min_model_images} "
                              f"(largest {summary['images_registered']}); sfm.min_registered_fraction is "
                              f"{settings.min_registered_fraction:.0%}. Photos need more overlap.")
+        posed_in = {k: [leaf.image for leaf in run.leaves if leaf.model == k] for k in range(len(run.models))}
         with atomic_dir(sparse_out) as tmp:
             best.write(tmp)
+            write_ground_posed(tmp, posed_in[0])
         if submodels_out:
-            write_submodels(run.models, geolocated, submodels_out)
+            write_submodels(run.models, geolocated, submodels_out, posed_in)
     models = [{"model": k, "images": model_image_names(rec), "images_registered": rec.num_reg_images(),
                "geolocated": k in geolocated} for k, rec in enumerate(run.models)]
     if len(geolocated) > 1:

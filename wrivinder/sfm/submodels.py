@@ -15,6 +15,7 @@ import pycolmap
 
 from ..io import atomic_dir
 from .matching import pair_inliers
+from .model import write_ground_posed
 
 # enough to judge agreement; a split walk can share hundreds of weak pairs
 MAX_PAIRS_PER_MODEL_PAIR = 20
@@ -71,11 +72,13 @@ def models_to_geolocate(models: list[pycolmap.Reconstruction], min_images: int) 
     return chosen
 
 
-def write_submodels(models: list[pycolmap.Reconstruction], indices, out_dir) -> None:
+def write_submodels(models: list[pycolmap.Reconstruction], indices, out_dir, ground_posed: dict) -> None:
     """Write the models ``indices`` other than the largest to ``out_dir/<index>`` (COLMAP
-    binary); the folder exists, maybe empty, either way."""
+    binary, with the names of its photos posed on the ground, ``ground_posed[index]``); the
+    folder exists, maybe empty, either way."""
     with atomic_dir(out_dir) as tmp:
         for k in indices:
             if k > 0:
                 (Path(tmp) / str(k)).mkdir()
                 models[k].write(Path(tmp) / str(k))
+                write_ground_posed(Path(tmp) / str(k), ground_posed.get(k, []))

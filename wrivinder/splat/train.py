@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 from ..errors import StageError
 from ..io import write_json
 from ..progress import Progress
-from ..sfm.model import load_reconstruction, sparse_points
+from ..sfm.model import ground_posed_images, load_reconstruction, sparse_points
 from .losses import psnr, ssim, training_loss
 from .ply import GaussianCloud, write_ply
 from .rasterize import rasterize
@@ -70,7 +70,10 @@ def train_splats(sparse_dir, images_dir, ply_out, report_out, settings: SplatSet
     numba.set_num_threads(min(settings.threads, numba.config.NUMBA_NUM_THREADS))  # stay within the rule's threads
     rng = np.random.default_rng(settings.seed)
     rec = load_reconstruction(sparse_dir)
-    views = load_views(rec, images_dir, settings.downscale, settings.max_train_pixels)
+    leave_out = ground_posed_images(sparse_dir)
+    views = load_views(rec, images_dir, settings.downscale, settings.max_train_pixels, leave_out)
+    if leave_out:
+        log.info("splat: %d photo(s) posed on the ground after the mapping are not views", len(leave_out))
     held_out = views[::settings.holdout_every] if settings.holdout_every > 0 and len(views) > 2 else []
     train = [v for v in views if v not in held_out]
     xyz, rgb = sparse_points(rec)

@@ -9,6 +9,7 @@ import pycolmap
 import torch
 
 from ..errors import InputError
+from ..sfm.model import view_image_ids
 from .rasterize import Camera
 
 
@@ -28,12 +29,13 @@ def training_size(width: int, height: int, downscale: float, max_pixels: int | N
     return max(1, int(round(width / factor))), max(1, int(round(height / factor)))
 
 
-def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float, max_pixels: int | None = None) -> list[View]:
-    """Every registered photo, undistorted to a pinhole camera and shrunk by ``downscale``
-    (and to at most ``max_pixels``)."""
+def load_views(rec: pycolmap.Reconstruction, images_dir, downscale: float, max_pixels: int | None = None,
+               leave_out=frozenset()) -> list[View]:
+    """Every registered photo but ``leave_out`` (names), undistorted to a pinhole camera and
+    shrunk by ``downscale`` (and to at most ``max_pixels``)."""
     options = pycolmap.UndistortCameraOptions()
     views = []
-    for image_id in sorted(rec.reg_image_ids(), key=lambda i: rec.image(i).name):
+    for image_id in view_image_ids(rec, leave_out):
         image = rec.image(image_id)
         path = Path(images_dir) / image.name
         bitmap = pycolmap.Bitmap.read(str(path), True)

@@ -27,7 +27,7 @@ from ..errors import InputError
 from ..handoff.splat_json import held_out_psnr
 from ..handoff.zenith_json import ZenithJson
 from ..io import write_json
-from ..sfm.model import load_reconstruction, sparse_points
+from ..sfm.model import ground_posed_images, load_reconstruction, sparse_points, view_image_ids
 from ..splat.ply import GaussianCloud, read_ply
 from ..splat.rasterize import Camera, rasterize
 from .frame import ZenithFrame
@@ -97,9 +97,10 @@ def _points_depth(points: np.ndarray, cam_from_world: np.ndarray, K: np.ndarray,
 
 
 def load_views(rec: pycolmap.Reconstruction, images_dir, cloud: GaussianCloud | None, occluders: np.ndarray,
-               settings: OrthoSettings):
-    """Every registered photo with its occlusion depth: that of ``occluders`` (SfM points
-    above the ground band) and of the splats (``cloud``, None: not used), whichever is nearer."""
+               settings: OrthoSettings, leave_out=frozenset()):
+    """Every registered photo but ``leave_out`` (names) with its occlusion depth: that of
+    ``occluders`` (SfM points above the ground band) and of the splats (``cloud``, None: not
+    used), whichever is nearer."""
     cloud_t = None if cloud is None else {
         "means": torch.tensor(cloud.means, dtype=torch.float32),
         "quats": torch.tensor(cloud.quats, dtype=torch.float32),
@@ -107,7 +108,7 @@ def load_views(rec: pycolmap.Reconstruction, images_dir, cloud: GaussianCloud | 
         "logit_opacities": torch.tensor(cloud.logit_opacities, dtype=torch.float32),
         "colours": torch.zeros((len(cloud), 3), dtype=torch.float32)}
     views = []
-    for image_id in sorted(rec.reg_image_ids(), key=lambda i: rec.image(i).name):
+    for image_id in view_image_ids(rec, leave_out):
         image = rec.image(image_id)
         camera = rec.cameras[image.camera_id]
         photo, scale = _read_photo(Path(images_dir) / image.name, settings.photo_max_px)
@@ -232,7 +233,8 @@ def run_ortho(sparse_dir, images_dir, splat_ply, splat_json, zenith_json, png_ou
     if not splats_occlude:
         log.info("ortho: splats' held-out PSNR %.1f dB < %.1f: only SfM points occlude", psnr,
                  settings.splat_occlusion_min_psnr)
-    views = load_views(rec, images_dir, read_ply(splat_ply) if splats_occlude else None, occluders, settings)
+    views = load_views(rec, images_dir, read_ply(splat_ply) if splats_occlude else None, occluders, settings,
+                       ground_posed_images(sparse_dir))
     rgba, counts = ortho_mosaic(views, frame, settings, zenith.camera_height_median_units)
     write_rgba_png(png_out, rgba)
     seen = counts[rgba[..., 3] > 0]
