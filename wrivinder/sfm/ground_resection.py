@@ -2,7 +2,7 @@
 
 A photo that looks across a road at bare asphalt often shares its ground with one registered
 photo only. No second registered photo sees that ground, so the model holds no 3-D point
-there, and COLMAP's mapper cannot register the photo: on V2, 13 of the 24 photos it leaves out
+there, and COLMAP's mapper cannot register the photo: on V2, 12-13 of the 24 photos it leaves out
 are like this (benchmarks/README.md, session 17). The registered neighbour's matched pixels,
 cast onto its ground (``ground_plane``), give the 3-D points, and an absolute pose (PnP in
 LO-RANSAC) from those poses the photo.
