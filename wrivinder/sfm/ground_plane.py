@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import pycolmap
 
-from ..zenith.vertical import find_vertical
+from ..zenith.vertical import find_vertical, ransac_plane
 from .model import camera_poses, sparse_points
 
 # The plane of the ground around a photo: points within 1 % of their median distance from the
@@ -72,22 +72,11 @@ def _in_photo(rec, image_id, xyz) -> tuple[np.ndarray, np.ndarray]:
 def _plane_ransac(points, camera_centre, up, rng) -> np.ndarray | None:
     """Inlier mask of the ground plane under the camera (most points within tolerance)."""
     tolerance = PLANE_TOLERANCE * np.median(np.linalg.norm(points - camera_centre, axis=1))
-    min_cos = np.cos(np.radians(MAX_TILT_DEG))
-    best = None
-    for _ in range(PLANE_TRIALS):
-        a, b, c = points[rng.choice(len(points), 3, replace=False)]
-        normal = np.cross(b - a, c - a)
-        length = np.linalg.norm(normal)
-        if length == 0:
-            continue
-        normal /= length
-        normal = normal if normal @ up > 0 else -normal
-        if normal @ up < min_cos or normal @ (camera_centre - a) <= 0:
-            continue
-        inliers = np.abs((points - a) @ normal) < tolerance
-        if best is None or inliers.sum() > best.sum():
-            best = inliers
-    return best
+    plane = ransac_plane(points, up, tolerance, rng, PLANE_TRIALS, MAX_TILT_DEG, below=camera_centre)
+    if plane is None:
+        return None
+    normal, offset = plane
+    return np.abs(points @ normal - offset) < tolerance
 
 
 def _fit_plane(points, up) -> tuple[np.ndarray, np.ndarray]:

@@ -85,8 +85,9 @@ def joint_plane_vertical(ground, centres, up_hint):
     return _orient(vectors[:, 0], up_hint), values[0] / max(values[1], 1e-12)
 
 
-def _ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_deg=30.0):
-    """Plane with the most inliers among ``points`` whose normal is within ``max_tilt_deg`` of the hint."""
+def ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_deg=30.0, below=None):
+    """Plane with the most inliers among ``points`` whose normal is within ``max_tilt_deg`` of the
+    hint (and, given ``below``, a point the plane must lie under)."""
     best, best_count = None, -1
     cos_max = np.cos(np.radians(max_tilt_deg))
     for _ in range(iterations):
@@ -96,7 +97,7 @@ def _ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_
         if norm < 1e-12:
             continue
         n = _orient(n / norm, normal_hint)
-        if n @ normal_hint < cos_max:
+        if n @ normal_hint < cos_max or (below is not None and n @ (below - sample[0]) <= 0):
             continue
         count = int(np.sum(np.abs((points - sample[0]) @ n) < threshold))
         if count > best_count:
@@ -147,7 +148,7 @@ def find_vertical(points, centres, R_cam_from_world, rng, inlier_frac=0.08, refi
         raise ValueError(f"only {len(below)} {which}SfM points lie below the cameras; no ground plane to find")
     # the camera height is about 1/10 of the camera spread in typical captures; refine below
     cam_height = max(float(np.median(-heights[heights < 0])), 1e-6)
-    plane = _ransac_plane(below, hint, inlier_frac * cam_height, rng)
+    plane = ransac_plane(below, hint, inlier_frac * cam_height, rng)
     if plane is None:
         raise ValueError("no near-horizontal plane found below the cameras")
     up, offset = plane
