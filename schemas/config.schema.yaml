@@ -24,6 +24,7 @@ properties:
       prepass_features: {type: integer, minimum: 64}
       graph_sequential_overlap: {type: integer, minimum: 0}
       max_graph_rounds: {type: integer, minimum: 1}
+      graph_max_partners: {type: integer, minimum: 2}
       retrieval_k: {type: integer, minimum: 1}
       vlad_words: {type: integer, minimum: 2}
       sequential_overlap: {type: integer, minimum: 0}

@@ -43,3 +43,11 @@ def test_two_hop_pairs_link_photos_that_share_a_neighbour():
     chain = [("a", "b"), ("c", "b"), ("c", "d")]
     assert two_hop_pairs(chain) == {("a", "c"), ("b", "d")}
     assert two_hop_pairs([("a", "b")]) == set()
+
+
+def test_two_hop_pairs_link_only_the_strongest_partners():
+    """A photo with many partners links only those it shares most inliers with."""
+    hub = [("hub", "weak", 16), ("strong", "hub", 300), ("hub", "middle", 80)]
+    assert two_hop_pairs(hub) == {("middle", "strong"), ("middle", "weak"), ("strong", "weak")}
+    assert two_hop_pairs(hub, max_partners=2) == {("middle", "strong")}
+    assert two_hop_pairs(hub + [("weak", "other", 20)], max_partners=2) == {("middle", "strong"), ("hub", "other")}

@@ -9,6 +9,9 @@ order seed the graph; the pairs verified so far propose their two-hop neighbours
 photos that both see a third often see each other), which are matched next, until no new
 pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all-pairs
 matching verifies, every photo with any verified pair among them (benchmarks/README.md).
+A photo proposes pairs among only its ``graph_max_partners`` strongest partners: on our
+dense 160-photo walk, where a photo has dozens, proposing among all of them matched 6,625
+pairs for 1,960 verified.
 Above ``exhaustive_max_images``, VLAD retrieval plus sequential neighbours.
 """
 
@@ -88,6 +91,11 @@ def verified_pairs(database) -> set[tuple[str, str]]:
     return {(a, b) if a < b else (b, a) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS}
 
 
+def verified_pair_inliers(database) -> list[tuple[str, str, int]]:
+    """(name a, name b, inliers) of the pairs that passed verification."""
+    return [(a, b, n) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS]
+
+
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:
     """Indices (ascending) of the ``n`` keypoints of largest scale: the most repeatable
     across viewpoints, and the ones a coarse look at the photo would see. Columns are
@@ -134,7 +142,7 @@ def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchRepor
         rounds += 1
         match_listed(database, sorted(new), work / f"pairs{rounds}.txt", settings.threads, settings.seed)
         matched |= new
-        new = two_hop_pairs(verified_pairs(database)) - matched
+        new = two_hop_pairs(verified_pair_inliers(database), settings.graph_max_partners) - matched
     return MatchReport(len(matched), method + "+two_hop", rounds, len(exhaustive_pairs(names)), prepass_verified)
 
 

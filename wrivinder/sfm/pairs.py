@@ -71,15 +71,19 @@ def unique_pairs(pairs) -> list[tuple[str, str]]:
     return out
 
 
-def two_hop_pairs(pairs) -> set[tuple[str, str]]:
+def two_hop_pairs(pairs, max_partners: int | None = None) -> set[tuple[str, str]]:
     """Sorted name pairs (a, c), a != c, linked through some b by ``pairs``: photos that both
-    overlap a third are the likeliest to overlap each other."""
-    neighbours: dict[str, set] = {}
-    for a, b in pairs:
-        neighbours.setdefault(a, set()).add(b)
-        neighbours.setdefault(b, set()).add(a)
+    overlap a third are the likeliest to overlap each other. ``pairs``: (a, b) or (a, b,
+    inliers). With ``max_partners``, b links only that many of its partners, those it shares
+    most inliers with: a photo of a dense walk has dozens of partners, and linking them all
+    proposes pairs by the square of that, most of which do not overlap."""
+    partners: dict[str, list] = {}
+    for a, b, *inliers in pairs:
+        strength = inliers[0] if inliers else 0
+        partners.setdefault(a, []).append((-strength, b))
+        partners.setdefault(b, []).append((-strength, a))
     out = set()
-    for linked in neighbours.values():
-        ordered = sorted(linked)
+    for linked in partners.values():
+        ordered = sorted(b for _, b in sorted(set(linked))[:max_partners])
         out.update((a, c) for i, a in enumerate(ordered) for c in ordered[i + 1:])
     return out

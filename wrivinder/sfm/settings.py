@@ -21,6 +21,9 @@ class SfmSettings:
     prepass_features: int = 1024
     graph_sequential_overlap: int = 4
     max_graph_rounds: int = 20
+    # A photo proposes two-hop pairs among only this many of its verified partners, those with
+    # the most inliers: on our 160-photo walk 6,625 -> 2,132 pairs (benchmarks/README.md, session 18).
+    graph_max_partners: int = 12
     retrieval_k: int = 20
     vlad_words: int = 64
     sequential_overlap: int = 16
