@@ -1,6 +1,6 @@
 """Our SfM against plain pycolmap defaults on the same photos, in the same run.
 
-    .venv/bin/python -m benchmarks.sfm_vs_defaults V2 lund V1 [--only ours|defaults]
+    .venv/bin/python -m benchmarks.sfm_vs_defaults V2 lund V1 [--only ours|defaults] [--sfm key=value ...]
 
 Plain defaults: SIFT as pycolmap ships it, exhaustive matching, the incremental mapper with
 its default options. Ours: `wrivinder.sfm.reconstruct` with config.yaml's sfm settings.
@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pycolmap
+import yaml
 
 from benchmarks.common import append_record, machine, scene_dir
 from benchmarks.common import settings as workflow_settings
@@ -81,9 +82,13 @@ def main():
     parser.add_argument("scenes", nargs="+")
     parser.add_argument("--only", choices=["ours", "defaults"])
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--sfm", action="append", default=[], metavar="KEY=VALUE",
+                        help="an sfm setting of ours other than config.yaml's (VALUE in YAML)")
     args = parser.parse_args()
     ws = workflow_settings()
-    settings = dataclasses.replace(ws.sfm, threads=args.threads)
+    overrides = {key: yaml.safe_load(value) for key, value in (item.split("=", 1) for item in args.sfm)}
+    settings = dataclasses.replace(ws.sfm, threads=args.threads, **overrides)
+    extra = "".join(f" --sfm {item}" for item in args.sfm)
     for scene in args.scenes:
         root = scene_dir(scene)
         gt, gt_source = scene_ground_truth(root)
@@ -103,8 +108,10 @@ def main():
                     leaves, pairs = set(), {"pair_selection": "exhaustive"}
             scored = score_models(models, gt, images_given, settings.min_images,
                                   ws.world2model.ransac_max_error_m, ws.seed, leaves)
+            command = f"python -m benchmarks.sfm_vs_defaults {scene} --only {side}{extra if side == 'ours' else ''}"
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene, "side": side,
-                      "machine": machine(), "command": f"python -m benchmarks.sfm_vs_defaults {scene} --only {side}",
+                      "machine": machine(), "command": command,
+                      "sfm_overrides": overrides if side == "ours" else {},
                       "images_given": images_given, "ground_truth": gt_source,
                       "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
                       "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values())}
