@@ -11,7 +11,7 @@ pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all
 matching verifies, every photo with any verified pair among them (benchmarks/README.md).
 A photo proposes pairs among only its ``graph_max_partners`` strongest partners: on our
 dense 160-photo walk, where a photo has dozens, proposing among all of them matched 6,625
-pairs for 1,960 verified.
+pairs for 1,960 verified; 12 partners match 2,132 and keep every photo.
 Above ``exhaustive_max_images``, VLAD retrieval plus sequential neighbours.
 """
 

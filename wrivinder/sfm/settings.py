@@ -22,7 +22,8 @@ class SfmSettings:
     graph_sequential_overlap: int = 4
     max_graph_rounds: int = 20
     # A photo proposes two-hop pairs among only this many of its verified partners, those with
-    # the most inliers: on our 160-photo walk 6,625 -> 2,132 pairs (benchmarks/README.md, session 18).
+    # the most inliers: on our 160-photo walk 6,625 -> 2,132 pairs, SfM 560 -> 334 s, World2Model
+    # 0.040 -> 0.065 m (the long baselines go); V2 keeps its model (benchmarks/README.md, session 18).
     graph_max_partners: int = 12
     retrieval_k: int = 20
     vlad_words: int = 64
