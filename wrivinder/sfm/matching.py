@@ -86,14 +86,14 @@ def pair_inliers(database) -> list[tuple[str, str, int]]:
             for pair_id, n in zip(pair_ids, inliers)]
 
 
-def verified_pairs(database) -> set[tuple[str, str]]:
-    """Name pairs (sorted) whose two-view geometry passed verification."""
-    return {(a, b) if a < b else (b, a) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS}
-
-
 def verified_pair_inliers(database) -> list[tuple[str, str, int]]:
     """(name a, name b, inliers) of the pairs that passed verification."""
     return [(a, b, n) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS]
+
+
+def verified_pairs(database) -> set[tuple[str, str]]:
+    """Name pairs (sorted) whose two-view geometry passed verification."""
+    return {(a, b) if a < b else (b, a) for a, b, _ in verified_pair_inliers(database)}
 
 
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:
