@@ -34,6 +34,10 @@ sfm:
   ba_global_ignore_redundant_points: false # true: growing BA without redundant points, all once at the end
   ground_resection: true       # pose left-out photos as leaves on the ground their registered neighbours see
   ground_resection_rounds: 5   # ... a leaf can be the neighbour of a photo in the next round
+  left_out_redetect: true      # the photos still left out: SIFT again, denser, matched and posed again
+  left_out_peak_threshold: 0.002   # ... SIFT's contrast threshold for them (COLMAP's default 0.0067)
+  left_out_max_num_features: 16384
+  left_out_candidates: 8       # ... each matched with the registered photos it had most matches with
   min_registered_fraction: 0.5 # fewer photos in geolocated models is an error, not a silent bad result
   min_model_images: 10         # smaller models than this are not geolocated (each costs a splat and a search)
 

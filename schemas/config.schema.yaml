@@ -36,6 +36,10 @@ properties:
       ba_global_ignore_redundant_points: {type: boolean}
       ground_resection: {type: boolean}
       ground_resection_rounds: {type: integer, minimum: 1}
+      left_out_redetect: {type: boolean}
+      left_out_peak_threshold: {type: number, exclusiveMinimum: 0}
+      left_out_max_num_features: {type: integer, minimum: 1}
+      left_out_candidates: {type: integer, minimum: 0}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
       min_model_images: {type: integer, minimum: 3}
   splat:

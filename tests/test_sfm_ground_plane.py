@@ -1,5 +1,7 @@
 """The ground around a registered photo, and where its pixels meet it: exact geometry built in memory."""
 
+from dataclasses import replace
+
 import numpy as np
 from ground_helpers import ground, ground_and_wall, project, surface_scene, wall
 
@@ -37,3 +39,22 @@ def test_matches_on_a_wall_above_the_ground_are_not_cast_onto_it():
     image = rec.image(1)
     lifted = lift_to_ground(rec, 1, patch, [image.points2D[int(k)].xy for k in matches[:, 0]])
     assert np.isfinite(lifted).all(axis=1).mean() < 0.1  # their nearest model points are wall, not ground
+
+
+def test_a_pixel_with_no_model_point_near_is_cast_but_not_around_a_photo_posed_on_the_ground():
+    rng = np.random.default_rng(5)
+    rec, _, _, matches = surface_scene(ground, rng)
+    patch = ground_patch(rec, 1, [2], model_up(rec, rng), rng)
+    image = rec.image(1)
+    pixels = np.array([image.points2D[int(k)].xy for k in matches[:, 0]])
+    # only the model points low in the photo are left, and none of them counts as ground
+    low = patch.pixels[:, 1] > np.median(patch.pixels[:, 1])
+    walls_low = replace(patch, pixels=patch.pixels[low], on_ground=np.zeros(low.sum(), bool))
+    close_points = (np.linalg.norm(pixels[:, None] - walls_low.pixels[None], axis=2) < 640 / 12).sum(axis=1)
+    far, near = close_points == 0, close_points >= 3
+    assert far.sum() > 10 and near.sum() > 10
+    lifted = np.isfinite(lift_to_ground(rec, 1, walls_low, pixels)).all(axis=1)
+    assert lifted[far].mean() > 0.8  # nothing says they are not ground
+    assert not lifted[near].any()  # their nearest model points are off the ground
+    leaf = replace(walls_low, cast_unmapped=False)  # its own ground is inferred: only where points say so
+    assert not np.isfinite(lift_to_ground(rec, 1, leaf, pixels)).all(axis=1).any()

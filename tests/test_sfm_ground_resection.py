@@ -5,9 +5,10 @@ import numpy as np
 import pycolmap
 import pytest
 from ground_helpers import ground, surface_scene
+from scipy.spatial.transform import Rotation
 
 from wrivinder.sfm.ground_plane import ground_patch, model_up
-from wrivinder.sfm.ground_resection import correspondences, pose_from_ground, pose_left_out
+from wrivinder.sfm.ground_resection import correspondences, epipolar_agreement, pose_from_ground, pose_left_out
 from wrivinder.sfm.matching import MIN_VERIFIED_INLIERS
 from wrivinder.sfm.reconstruct import reconstruct
 from wrivinder.sfm.settings import SfmSettings
@@ -64,3 +65,21 @@ def test_a_complete_model_is_left_as_it_is(tiny_run):
     points = model.num_points3D()
     assert pose_left_out([model], work / "database.db", MIN_VERIFIED_INLIERS, 15, 5, 0) == []
     assert model.num_points3D() == points and model.num_reg_images() == 12
+
+
+def test_a_pose_that_breaks_its_pairs_epipolar_geometry_is_told_apart_but_not_one_moved_along_the_baseline():
+    rng = np.random.default_rng(6)
+    rec, true_pose, left_pixels, matches = surface_scene(ground, rng)
+    camera, neighbour = rec.cameras[1], rec.image(1)
+    neighbour_xy = np.array([neighbour.points2D[int(k)].xy for k in matches[:, 0]])
+    xy = left_pixels[matches[:, 1]]
+    agreement = lambda pose: epipolar_agreement(pose, neighbour.cam_from_world(), camera, xy, camera,  # noqa: E731
+                                                neighbour_xy)
+    assert agreement(true_pose) == 1.0
+    turned = pycolmap.Rigid3d(pycolmap.Rotation3d(Rotation.from_euler("z", 5, degrees=True).as_matrix()),
+                              np.zeros(3)) * true_pose
+    assert agreement(turned) < 0.2
+    centre, neighbour_centre = true_pose.inverse().translation, neighbour.projection_center()
+    farther = neighbour_centre + 2 * (centre - neighbour_centre)  # twice as far along the same baseline
+    moved = pycolmap.Rigid3d(true_pose.rotation, -true_pose.rotation.matrix() @ farther)
+    assert agreement(moved) == 1.0  # the distance is the cast ground's to give; hence the stronger pairs too

@@ -3,7 +3,8 @@
 The ground is locally a plane: the model points that a photo and its registered partners see,
 where a plane below the camera and near the model's up holds enough of them. A pixel of the
 photo meets it along its ray, only where the ground is (the model points nearest to the pixel
-lie on the plane), and not at grazing range; near the hit the plane is refitted to the ground
+lie on the plane, or none is near it and the ray meets the plane within the ground seen), and
+not at grazing range; near the hit the plane is refitted to the ground
 points close by, so a sloped or cambered road is followed. ``ground_resection`` poses the
 photos the mapper left out on such points.
 """
@@ -23,10 +24,15 @@ MAX_TILT_DEG = 25.0
 MIN_GROUND_POINTS = 10
 PLANE_TRIALS = 300
 # A matched pixel is cast onto the ground only where the ground is: 5 of the 6 model points
-# nearest to it in the photo lie on the plane. Rays that meet the ground more than 15 camera
+# nearest to it in the photo lie on the plane, or fewer than 3 model points lie within 1/12 of the
+# photo's larger side of it and its ray meets the plane no farther than 90 % of the ground points
+# are (ground no second photo saw: on V2 the road beside a walk, where the only verified matches of
+# IMG_0054 lie; not the top of a wall that stands where the seen ground ends; ground_resection
+# checks the pose drawn from it). Rays that meet the ground more than 15 camera
 # heights away graze it and are not cast; near the hit, the plane is refitted to the ground
 # points within 4 camera heights (8 or more), so a sloped or cambered road is followed.
 NEAREST_PIXELS, NEAREST_ON_GROUND = 6, 5
+UNMAPPED_RADIUS_FRACTION, UNMAPPED_MAX_POINTS, UNMAPPED_RANGE_QUANTILE = 1 / 12, 3, 0.9
 MAX_RANGE_HEIGHTS = 15.0
 LOCAL_RADIUS_HEIGHTS = 4.0
 MIN_LOCAL_POINTS = 8
@@ -41,6 +47,10 @@ class GroundPatch:
     centre: np.ndarray  # a point of the plane
     normal: np.ndarray  # unit, pointing up to the camera
     height: float  # the camera's height above the plane, model units
+    # cast where no model point is near too; False around a photo posed on the ground itself: its
+    # pose was never adjusted and its ground is inferred, so only its seen ground is cast (on V2 this
+    # changes nothing: the same 141 photos posed with or without it)
+    cast_unmapped: bool = True
 
 
 def model_up(rec: pycolmap.Reconstruction, rng) -> np.ndarray | None:
@@ -116,13 +126,19 @@ def lift_to_ground(rec, image_id, patch: GroundPatch, xy) -> np.ndarray:
     out = np.full((len(xy), 3), np.nan)
     if len(xy) == 0:
         return out
-    nearest = np.argsort(np.linalg.norm(xy[:, None] - patch.pixels[None], axis=2), axis=1)[:, :NEAREST_PIXELS]
-    on_ground = patch.on_ground[nearest].sum(axis=1) >= NEAREST_ON_GROUND
+    distance = np.linalg.norm(xy[:, None] - patch.pixels[None], axis=2)
+    nearest = np.argsort(distance, axis=1)[:, :NEAREST_PIXELS]
+    radius = UNMAPPED_RADIUS_FRACTION * max(camera.width, camera.height)
+    unmapped = (distance < radius).sum(axis=1) < UNMAPPED_MAX_POINTS
+    mapped = patch.on_ground[nearest].sum(axis=1) >= NEAREST_ON_GROUND
     centre = image.projection_center()
+    seen_range = np.quantile(np.linalg.norm(patch.points - centre, axis=1), UNMAPPED_RANGE_QUANTILE)
     rays = np.c_[np.asarray(camera.cam_from_img(xy)), np.ones(len(xy))] @ image.cam_from_world().rotation.matrix()
-    for k in np.flatnonzero(on_ground):
+    for k in np.flatnonzero(mapped | (unmapped & patch.cast_unmapped)):
         hit = _ray_plane(centre, rays[k], patch.centre, patch.normal)
         if hit is None or np.linalg.norm(hit - centre) > MAX_RANGE_HEIGHTS * patch.height:
+            continue
+        if not mapped[k] and np.linalg.norm(hit - centre) > seen_range:
             continue
         local = patch.points[np.linalg.norm(patch.points - hit, axis=1) < LOCAL_RADIUS_HEIGHTS * patch.height]
         if len(local) >= MIN_LOCAL_POINTS:

@@ -13,7 +13,7 @@ which drifts along it (0.04 -> 0.5 m on V2); as a leaf, a photo posed wrong cann
 model either. A leaf posed in one round can be the neighbour of a photo in the next.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pycolmap
@@ -26,6 +26,17 @@ from .ground_plane import ground_patch, lift_to_ground, model_up
 MAX_ERROR_PX = 12.0
 MIN_INLIER_RATIO = 0.25
 MAX_TRACK_ERROR_PX = 4.0
+# The pose must also hold the epipolar geometry of its pairs: 80 % of a pair's verified matches
+# within COLMAP's two-view max_error (4 px) of the epipolar lines that the pose and the neighbour's
+# pose draw, for the pair with the most matches and every pair with at least 30. That geometry
+# comes from every match of the pair, wall or ground, not from the points cast onto the ground, so
+# it catches a pose drawn from matches cast where the ground is not. On V2 each of the mapper's 126
+# photos holds 0.81-1.0 of each such pair; poses moved 0.1-1 m and 3-30 deg hold at most 0.15;
+# IMG_0026, posed 5.7 and 12.8 m off, held 0.34 and 0.66. Pairs under 30 matches are not asked:
+# photos posed right hold as little as 0.47 of them (benchmarks/README.md, session 19).
+MAX_EPIPOLAR_PX = 4.0
+MIN_EPIPOLAR_AGREEMENT = 0.8
+STRONG_PAIR_MATCHES = 30
 
 
 def pose_from_ground(pixels, points, camera, min_inliers: int) -> tuple[pycolmap.Rigid3d, np.ndarray] | None:
@@ -46,6 +57,17 @@ def pose_from_ground(pixels, points, camera, min_inliers: int) -> tuple[pycolmap
     if inliers.sum() < min_inliers or inliers.sum() < MIN_INLIER_RATIO * len(pixels):
         return None
     return found["cam_from_world"], inliers
+
+
+def epipolar_agreement(cam_from_world, neighbour_from_world, camera, xy, neighbour_camera, neighbour_xy) -> float:
+    """Share of the matches (pixels ``xy`` in the photo posed at ``cam_from_world``, the same
+    matches' ``neighbour_xy`` in the neighbour) within MAX_EPIPOLAR_PX of the epipolar geometry
+    of the two poses."""
+    essential = pycolmap.essential_matrix_from_pose(cam_from_world * neighbour_from_world.inverse())
+    squared = pycolmap.compute_squared_sampson_error(np.asarray(neighbour_camera.cam_from_img(neighbour_xy)),
+                                                     np.asarray(camera.cam_from_img(xy)), essential)
+    error_px = np.sqrt(np.asarray(squared)) * camera.mean_focal_length()
+    return float(np.mean(error_px <= MAX_EPIPOLAR_PX))
 
 
 @dataclass
@@ -127,15 +149,17 @@ class LeafPhoto:
     cast_on_ground: int  # of the correspondences, how many are matches cast onto the ground
     neighbours: list[str]
     round: int
+    redetected: bool = False  # posed on its features extracted again, denser (sfm/left_out_features.py)
 
     def as_dict(self) -> dict:
         return dict(self.__dict__)
 
 
 def pose_left_out(models: list[pycolmap.Reconstruction], database, min_matches: int, min_inliers: int,
-                  max_rounds: int, seed: int) -> list[LeafPhoto]:
+                  max_rounds: int, seed: int, leaves=()) -> list[LeafPhoto]:
     """Pose, in ``models`` (largest first, changed in place), the photos that none of them
-    registered, round after round until no more; each photo joins the first model it poses in."""
+    registered, round after round until no more; each photo joins the first model it poses in.
+    ``leaves``: names of photos in the models that were posed so before."""
     rng = np.random.default_rng(seed)
     db = pycolmap.Database.open(str(database))
     try:
@@ -143,12 +167,13 @@ def pose_left_out(models: list[pycolmap.Reconstruction], database, min_matches: 
         pair_ids, geometries = db.read_two_view_geometries()
         pairs = [(*pycolmap.pair_id_to_image_pair(p), np.asarray(g.inlier_matches))
                  for p, g in zip(pair_ids, geometries) if len(g.inlier_matches) >= min_matches]
-        posed = []
+        posed, leaf_names = [], set(leaves)
         for round_index in range(max_rounds):
             found = []
             for k, model in enumerate(models):
                 registered = set().union(*(set(m.reg_image_ids()) for m in models))
-                found += _pose_round(model, k, pairs, images, registered, db, min_inliers, round_index, rng)
+                found += _pose_round(model, k, pairs, images, registered, db, min_inliers, round_index, rng,
+                                     leaf_names | {leaf.image for leaf in posed + found})
             posed += found
             if not found:
                 break
@@ -157,7 +182,7 @@ def pose_left_out(models: list[pycolmap.Reconstruction], database, min_matches: 
     return posed
 
 
-def _pose_round(rec, model_index, pairs, images, registered_anywhere, db, min_inliers, round_index, rng):
+def _pose_round(rec, model_index, pairs, images, registered_anywhere, db, min_inliers, round_index, rng, leaf_names):
     in_model = set(rec.reg_image_ids())
     partners, sources = {}, {}
     for a, b, matches in pairs:
@@ -177,7 +202,10 @@ def _pose_round(rec, model_index, pairs, images, registered_anywhere, db, min_in
 
     def patch_of(image_id):
         if image_id not in patches:
-            patches[image_id] = ground_patch(rec, image_id, partners.get(image_id, []), up, rng)
+            patch = ground_patch(rec, image_id, partners.get(image_id, []), up, rng)
+            if patch is not None and rec.image(image_id).name in leaf_names:
+                patch = replace(patch, cast_unmapped=False)
+            patches[image_id] = patch
         return patches[image_id]
 
     leaves = []
@@ -192,8 +220,19 @@ def _pose_round(rec, model_index, pairs, images, registered_anywhere, db, min_in
         if pose is None:
             continue
         cam_from_world, inliers = pose
+        checked = [found[0]] + [source for source in found[1:] if len(source[1]) >= STRONG_PAIR_MATCHES]
+        if min(_agreement(rec, source, matches, cam_from_world, image.camera_id, keypoints)
+               for source, matches in checked) < MIN_EPIPOLAR_AGREEMENT:
+            continue
         add_leaf(rec, left, image.name, image.camera_id, keypoints, cam_from_world, corr, inliers)
         leaves.append(LeafPhoto(image.name, model_index, int(inliers.sum()), len(corr.keypoints),
                                 int((corr.point_ids < 0).sum()),
                                 [images[i].name for i, _ in found], round_index))
     return leaves
+
+
+def _agreement(rec, source, matches, cam_from_world, camera_id, keypoints) -> float:
+    neighbour = rec.image(source)
+    return epipolar_agreement(cam_from_world, neighbour.cam_from_world(), rec.cameras[camera_id],
+                              keypoints[matches[:, 1]], rec.cameras[neighbour.camera_id],
+                              np.array([neighbour.points2D[int(a)].xy for a in matches[:, 0]]))

@@ -4,7 +4,7 @@ geolocated on their own) + report."""
 import logging
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +16,7 @@ from ..progress import Progress
 from ..scene import check_images
 from .features import extract
 from .ground_resection import LeafPhoto, pose_left_out
+from .left_out_features import redetect_left_out
 from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, verified_pairs
 from .model import write_ground_posed
 from .settings import SfmSettings
@@ -139,8 +140,32 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
         seconds["ground_resection"] = time.perf_counter() - t
         log.info("ground resection: %d left-out photo(s) posed on their neighbours' ground in %.1f s",
                  len(leaves), seconds["ground_resection"])
+        if settings.left_out_redetect:
+            leaves += _pose_redetected(models, database, colmap_images, names, work, settings, seconds,
+                                       [leaf.image for leaf in leaves])
     cross = cross_model_pairs(database, models)
     return SfmRun(names, models, cameras, matching, verified, cross, leaves, turned, seconds)
+
+
+def _pose_redetected(models, database, images_dir, names, work, settings, seconds, leaves) -> list[LeafPhoto]:
+    """The photos no model holds yet, extracted again with denser features, matched and posed on
+    the ground again (``left_out_features``)."""
+    registered = set().union(*(set(model_image_names(model)) for model in models))
+    left_out = [name for name in names if name not in registered]
+    if not left_out:
+        return []
+    t = time.perf_counter()
+    pairs = redetect_left_out(database, images_dir, names, left_out, sorted(registered), work, settings)
+    for model in models:  # a model holding a left-out photo unregistered holds its old keypoints
+        if any(model.find_image_with_name(name) is not None for name in left_out):
+            model.tear_down()
+    leaves = [replace(leaf, redetected=True) for leaf in pose_left_out(
+        models, database, MIN_VERIFIED_INLIERS, settings.abs_pose_min_num_inliers,
+        settings.ground_resection_rounds, settings.seed, leaves)]
+    seconds["left_out_redetect"] = time.perf_counter() - t
+    log.info("left-out photos: %d extracted again with denser features, %d pairs matched, %d posed in %.1f s",
+             len(left_out), pairs, len(leaves), seconds["left_out_redetect"])
+    return leaves
 
 
 def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels_out=None) -> dict:

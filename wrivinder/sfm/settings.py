@@ -47,6 +47,13 @@ class SfmSettings:
     # (sfm/ground_resection.py): on V2 126 -> 139 of 150 photos, World2Model unchanged.
     ground_resection: bool = True
     ground_resection_rounds: int = 5
+    # The photos still left out after that are extracted again with denser SIFT and matched with
+    # the registered photos they matched best (sfm/left_out_features.py), then posed on the ground
+    # again: on V2 139 -> 141 of 150 photos for 24 s (benchmarks/README.md, session 19).
+    left_out_redetect: bool = True
+    left_out_peak_threshold: float = 0.002
+    left_out_max_num_features: int = 16384
+    left_out_candidates: int = 8
     min_registered_fraction: float = 0.5
     # Models after the largest with at least this many photos are geolocated on their own. Each
     # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).
