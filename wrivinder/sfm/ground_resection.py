@@ -31,7 +31,7 @@ MAX_TRACK_ERROR_PX = 4.0
 # pose draw, for the pair with the most matches and every pair with at least 30. That geometry
 # comes from every match of the pair, wall or ground, not from the points cast onto the ground, so
 # it catches a pose drawn from matches cast where the ground is not. On V2 each of the mapper's 126
-# photos holds 0.81-1.0 of each such pair; poses moved 0.1-1 m and 3-30 deg hold at most 0.15;
+# photos holds 0.81-1.0 of each such pair; poses moved about 1-8 m and 3-30 deg hold at most 0.15;
 # IMG_0026, posed 5.7 and 12.8 m off, held 0.34 and 0.66. Pairs under 30 matches are not asked:
 # photos posed right hold as little as 0.47 of them (benchmarks/README.md, session 19).
 MAX_EPIPOLAR_PX = 4.0
