@@ -1,6 +1,8 @@
 """Left-out photos posed on the ground their registered neighbours see: exact geometry built
 in memory, and photos of the tiny scene taken out of its model and posed back."""
 
+import shutil
+
 import numpy as np
 import pycolmap
 import pytest
@@ -10,7 +12,7 @@ from scipy.spatial.transform import Rotation
 from wrivinder.sfm.ground_plane import ground_patch, model_up
 from wrivinder.sfm.ground_resection import correspondences, epipolar_agreement, pose_from_ground, pose_left_out
 from wrivinder.sfm.matching import MIN_VERIFIED_INLIERS
-from wrivinder.sfm.reconstruct import reconstruct
+from wrivinder.sfm.reconstruct import pose_redetected, reconstruct
 from wrivinder.sfm.settings import SfmSettings
 
 
@@ -83,3 +85,26 @@ def test_a_pose_that_breaks_its_pairs_epipolar_geometry_is_told_apart_but_not_on
     farther = neighbour_centre + 2 * (centre - neighbour_centre)  # twice as far along the same baseline
     moved = pycolmap.Rigid3d(true_pose.rotation, -true_pose.rotation.matrix() @ farther)
     assert agreement(moved) == 1.0  # the distance is the cast ground's to give; hence the stronger pairs too
+
+
+def test_a_photo_taken_out_of_the_tiny_model_is_posed_back_on_its_features_extracted_again(tiny_run, tiny_scene,
+                                                                                           tmp_path):
+    run, work = tiny_run
+    shutil.copy(work / "database.db", tmp_path / "database.db")  # the fixture's database stays as it is
+    model = pycolmap.Reconstruction(run.models[0])
+    image = model.find_image_with_name("IMG_0006.jpg")
+    image_id, before = image.image_id, image.projection_center()
+    for point_id in {p.point3D_id for p in image.points2D if p.has_point3D()}:
+        model.delete_point3D(point_id)
+    model.deregister_frame(image.frame_id)
+    seconds = {}
+    leaves = pose_redetected([model], tmp_path / "database.db", tiny_scene / "images", run.names, tmp_path,
+                              SfmSettings(threads=1), seconds, [])
+    assert [(leaf.image, leaf.redetected) for leaf in leaves] == [("IMG_0006.jpg", True)] and seconds
+    db = pycolmap.Database.open(str(tmp_path / "database.db"))
+    keypoints = db.num_keypoints_for_image(image_id)
+    db.close()
+    assert len(model.image(image_id).points2D) == keypoints  # its new, denser keypoints, not the old ones
+    spacing = np.median([np.linalg.norm(model.image(i).projection_center() - before)
+                         for i in model.reg_image_ids() if i != image_id])
+    assert np.linalg.norm(model.image(image_id).projection_center() - before) < 0.01 * spacing

@@ -141,15 +141,15 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
         log.info("ground resection: %d left-out photo(s) posed on their neighbours' ground in %.1f s",
                  len(leaves), seconds["ground_resection"])
         if settings.left_out_redetect:
-            leaves += _pose_redetected(models, database, colmap_images, names, work, settings, seconds,
+            leaves += pose_redetected(models, database, colmap_images, names, work, settings, seconds,
                                        [leaf.image for leaf in leaves])
     cross = cross_model_pairs(database, models)
     return SfmRun(names, models, cameras, matching, verified, cross, leaves, turned, seconds)
 
 
-def _pose_redetected(models, database, images_dir, names, work, settings, seconds, leaves) -> list[LeafPhoto]:
+def pose_redetected(models, database, images_dir, names, work, settings, seconds, posed_before) -> list[LeafPhoto]:
     """The photos no model holds yet, extracted again with denser features, matched and posed on
-    the ground again (``left_out_features``)."""
+    the ground again (``left_out_features``); ``posed_before``: the names the first pass posed."""
     registered = set().union(*(set(model_image_names(model)) for model in models))
     left_out = [name for name in names if name not in registered]
     if not left_out:
@@ -161,7 +161,7 @@ def _pose_redetected(models, database, images_dir, names, work, settings, second
             model.tear_down()
     leaves = [replace(leaf, redetected=True) for leaf in pose_left_out(
         models, database, MIN_VERIFIED_INLIERS, settings.abs_pose_min_num_inliers,
-        settings.ground_resection_rounds, settings.seed, leaves)]
+        settings.ground_resection_rounds, settings.seed, posed_before)]
     seconds["left_out_redetect"] = time.perf_counter() - t
     log.info("left-out photos: %d extracted again with denser features, %d pairs matched, %d posed in %.1f s",
              len(left_out), pairs, len(leaves), seconds["left_out_redetect"])
