@@ -25,6 +25,19 @@ def camera_groups(images_dir, names) -> dict[tuple, list[str]]:
     return dict(groups)
 
 
+def extraction_options(max_image_size: int, max_num_features: int, threads: int, affine_shape: bool,
+                       peak_threshold: float | None = None) -> pycolmap.FeatureExtractionOptions:
+    """SIFT on the CPU as the stage runs it; ``peak_threshold`` None keeps COLMAP's."""
+    extraction = pycolmap.FeatureExtractionOptions()
+    extraction.max_image_size = max_image_size
+    extraction.num_threads = threads
+    extraction.sift.max_num_features = max_num_features
+    extraction.sift.estimate_affine_shape = affine_shape
+    if peak_threshold is not None:
+        extraction.sift.peak_threshold = peak_threshold
+    return extraction
+
+
 def extract(database, images_dir, names, camera_model: str, max_image_size: int, max_num_features: int,
             threads: int, affine_shape: bool) -> list[dict]:
     """Extract features into ``database``; return the cameras used (for sfm.json).
@@ -39,11 +52,7 @@ def extract(database, images_dir, names, camera_model: str, max_image_size: int,
             extra = ",0" if camera_model in ("SIMPLE_RADIAL", "RADIAL") else ""
             extra += ",0" if camera_model == "RADIAL" else ""
             reader.camera_params = f"{focal},{width / 2},{height / 2}{extra}"
-        extraction = pycolmap.FeatureExtractionOptions()
-        extraction.max_image_size = max_image_size
-        extraction.num_threads = threads
-        extraction.sift.max_num_features = max_num_features
-        extraction.sift.estimate_affine_shape = affine_shape
+        extraction = extraction_options(max_image_size, max_num_features, threads, affine_shape)
         mode = pycolmap.CameraMode.SINGLE if focal is not None else pycolmap.CameraMode.PER_IMAGE
         pycolmap.extract_features(database, images_dir, image_names=group, camera_mode=mode,
                                   reader_options=reader, extraction_options=extraction,

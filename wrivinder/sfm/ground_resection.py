@@ -156,10 +156,10 @@ class LeafPhoto:
 
 
 def pose_left_out(models: list[pycolmap.Reconstruction], database, min_matches: int, min_inliers: int,
-                  max_rounds: int, seed: int, leaves=()) -> list[LeafPhoto]:
+                  max_rounds: int, seed: int, posed_before=()) -> list[LeafPhoto]:
     """Pose, in ``models`` (largest first, changed in place), the photos that none of them
     registered, round after round until no more; each photo joins the first model it poses in.
-    ``leaves``: names of photos in the models that were posed so before."""
+    ``posed_before``: names of photos in the models that were posed so before."""
     rng = np.random.default_rng(seed)
     db = pycolmap.Database.open(str(database))
     try:
@@ -167,7 +167,7 @@ def pose_left_out(models: list[pycolmap.Reconstruction], database, min_matches: 
         pair_ids, geometries = db.read_two_view_geometries()
         pairs = [(*pycolmap.pair_id_to_image_pair(p), np.asarray(g.inlier_matches))
                  for p, g in zip(pair_ids, geometries) if len(g.inlier_matches) >= min_matches]
-        posed, leaf_names = [], set(leaves)
+        posed, leaf_names = [], set(posed_before)
         for round_index in range(max_rounds):
             found = []
             for k, model in enumerate(models):

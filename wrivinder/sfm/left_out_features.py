@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pycolmap
 
+from .features import extraction_options
 from .matching import match_listed
 from .pairs import names_look_sequential, sequential_pairs, unique_pairs
 
@@ -77,12 +78,8 @@ def redetect_left_out(database, images_dir, names, left_out, registered, work: P
     pairs = retry_pairs(names, left_out, registered, match_counts(database), settings.left_out_candidates,
                         settings.graph_sequential_overlap)
     forget_features(database, left_out)
-    extraction = pycolmap.FeatureExtractionOptions()
-    extraction.max_image_size = settings.max_image_size
-    extraction.num_threads = settings.threads
-    extraction.sift.max_num_features = settings.left_out_max_num_features
-    extraction.sift.peak_threshold = settings.left_out_peak_threshold
-    extraction.sift.estimate_affine_shape = settings.affine_shape
+    extraction = extraction_options(settings.max_image_size, settings.left_out_max_num_features, settings.threads,
+                                    settings.affine_shape, settings.left_out_peak_threshold)
     # the photos keep their database rows and cameras; only their features are new
     pycolmap.extract_features(database, images_dir, image_names=list(left_out), extraction_options=extraction,
                               device=pycolmap.Device.cpu)
