@@ -34,6 +34,10 @@ MAX_TRACK_ERROR_PX = 4.0
 # photos holds 0.81-1.0 of each such pair; poses moved about 1-8 m and 3-30 deg hold at most 0.15;
 # IMG_0026, posed 5.7 and 12.8 m off, held 0.34 and 0.66. Pairs under 30 matches are not asked:
 # photos posed right hold as little as 0.47 of them (benchmarks/README.md, session 19).
+# What the check cannot see is a pose moved along its baseline, since the epipolar geometry does
+# not hold the baseline's length. That is what a cast at the wrong depth does. Matches are therefore
+# cast only onto the ground, whose plane the model's points fix. Cast onto the model's facade
+# points instead, V2's IMG_0062 came out 3.4 m off along its baseline and passed (session 20).
 MAX_EPIPOLAR_PX = 4.0
 MIN_EPIPOLAR_AGREEMENT = 0.8
 STRONG_PAIR_MATCHES = 30
