@@ -7,6 +7,7 @@ so they import the library as installed or checked out, without touching ``sys.p
 import json
 import os
 import platform
+import resource
 import subprocess
 from pathlib import Path
 
@@ -51,6 +52,24 @@ def machine() -> dict:
     mem_gib = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2 ** 30
     return {"cpu": cpu, "cores": os.cpu_count(), "memory_gib": round(mem_gib, 1), "python": platform.python_version(),
             "pycolmap": pycolmap.__version__}
+
+
+def cpu_clock() -> tuple[float, int, int]:
+    """This process's CPU seconds so far (all its threads), and the machine's stolen and total
+    CPU ticks (``/proc/stat``), for ``cpu_use``."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    ticks = [int(v) for v in Path("/proc/stat").read_text().splitlines()[0].split()[1:9]]
+    return usage.ru_utime + usage.ru_stime, ticks[7], sum(ticks)
+
+
+def cpu_use(since: tuple[float, int, int]) -> dict:
+    """CPU seconds and the share of the machine's time stolen by its host since ``cpu_clock()``
+    gave ``since``. On the shared 2-core VM the same run's wall time varies by up to a third: a
+    high steal explains a slow run (session 18 saw 33 %), but identical V2 runs with no steal still
+    took 462 and 538 CPU seconds (benchmarks/README.md, session 20). Compare runs of one session."""
+    cpu, steal, total = cpu_clock()
+    return {"cpu_seconds": round(cpu - since[0], 1),
+            "steal_fraction": round((steal - since[1]) / max(total - since[2], 1), 3)}
 
 
 def git_commit() -> str:

@@ -5,8 +5,9 @@
 Plain defaults: SIFT as pycolmap ships it, exhaustive matching, the incremental mapper with
 its default options. Ours: `wrivinder.sfm.reconstruct` with config.yaml's sfm settings.
 For each, every model the mapper kept: photos registered and World2Model p67 against the
-scene's ground truth, plus the seconds per step. One record per scene and side is appended
-to benchmarks/results/sfm_vs_defaults.jsonl with the machine.
+scene's ground truth, plus the seconds per step, the CPU seconds and the share of the machine's
+time its host stole (a shared VM's speed varies; see benchmarks.common.cpu_use). One record per
+scene and side is appended to benchmarks/results/sfm_vs_defaults.jsonl with the machine.
 """
 
 import argparse
@@ -21,7 +22,7 @@ import numpy as np
 import pycolmap
 import yaml
 
-from benchmarks.common import append_record, machine, scene_dir
+from benchmarks.common import append_record, cpu_clock, cpu_use, machine, scene_dir
 from benchmarks.common import settings as workflow_settings
 from wrivinder.ground_truth import scene_ground_truth
 from wrivinder.scene import check_images
@@ -96,6 +97,7 @@ def main():
         for side in ("ours", "defaults"):
             if args.only not in (None, side):
                 continue
+            clock = cpu_clock()
             with tempfile.TemporaryDirectory(prefix="sfm-vs-defaults-") as work:
                 if side == "ours":
                     run = reconstruct(root / "images", Path(work), settings)
@@ -106,6 +108,7 @@ def main():
                 else:
                     models, seconds = plain_defaults(root / "images", Path(work), args.threads)
                     leaves, pairs = set(), {"pair_selection": "exhaustive"}
+            used = cpu_use(clock)
             scored = score_models(models, gt, images_given, settings.min_images,
                                   ws.world2model.ransac_max_error_m, ws.seed, leaves)
             command = f"python -m benchmarks.sfm_vs_defaults {scene} --only {side}{extra if side == 'ours' else ''}"
@@ -114,7 +117,7 @@ def main():
                       "sfm_overrides": overrides if side == "ours" else {},
                       "images_given": images_given, "ground_truth": gt_source,
                       "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
-                      "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values())}
+                      "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values()), **used}
             append_record("sfm_vs_defaults.jsonl", record)
             print(json.dumps(record), flush=True)
 
