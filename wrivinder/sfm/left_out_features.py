@@ -16,23 +16,14 @@ from pathlib import Path
 import pycolmap
 
 from .features import extraction_options
-from .matching import match_listed
+from .matching import match_listed, named_pair_values
 from .pairs import names_look_sequential, sequential_pairs, unique_pairs
 
 
 def match_counts(database) -> dict[tuple[str, str], int]:
     """Raw (not verified) matches of every matched pair, by sorted names."""
-    db = pycolmap.Database.open(str(database))
-    try:
-        name_of = {image.image_id: image.name for image in db.read_all_images()}
-        pair_ids, matches = db.read_all_matches()
-    finally:
-        db.close()
-    counts = {}
-    for pair_id, pair_matches in zip(pair_ids, matches):
-        a, b = sorted(name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id))
-        counts[(a, b)] = len(pair_matches)
-    return counts
+    return {tuple(sorted((a, b))): len(matches)
+            for a, b, matches in named_pair_values(database, pycolmap.Database.read_all_matches)}
 
 
 def retry_pairs(names, left_out, registered, counts, candidates: int, sequential: int) -> list[tuple[str, str]]:

@@ -73,17 +73,24 @@ def match_listed(database, pairs, pairs_file: Path, threads: int, seed: int) -> 
                                verification_options=_verification(seed), device=pycolmap.Device.cpu)
 
 
-def pair_inliers(database) -> list[tuple[str, str, int]]:
-    """(name a, name b, two-view inliers) of every matched pair in ``database``, failed ones
-    included (0 or a few inliers)."""
+def named_pair_values(database, read) -> list[tuple[str, str, object]]:
+    """(name a, name b, value) of each pair that ``read`` (a ``pycolmap.Database`` reader such as
+    ``read_all_matches``) returns as pair ids and values."""
     db = pycolmap.Database.open(str(database))
     try:
         name_of = {img.image_id: img.name for img in db.read_all_images()}
-        pair_ids, inliers = db.read_two_view_geometry_num_inliers()
+        pair_ids, values = read(db)
     finally:
         db.close()
-    return [(*(name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id)), int(n))
-            for pair_id, n in zip(pair_ids, inliers)]
+    return [(*(name_of[i] for i in pycolmap.pair_id_to_image_pair(pair_id)), value)
+            for pair_id, value in zip(pair_ids, values)]
+
+
+def pair_inliers(database) -> list[tuple[str, str, int]]:
+    """(name a, name b, two-view inliers) of every matched pair in ``database``, failed ones
+    included (0 or a few inliers)."""
+    read = pycolmap.Database.read_two_view_geometry_num_inliers
+    return [(a, b, int(n)) for a, b, n in named_pair_values(database, read)]
 
 
 def verified_pair_inliers(database) -> list[tuple[str, str, int]]:
