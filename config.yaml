@@ -30,7 +30,9 @@ sfm:
   init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
   abs_pose_min_num_inliers: 15
-  two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it)
+  two_view_tracks: true        # triangulate ground seen by two photos only (COLMAP skips it) ...
+  two_view_tracks_dropped_from_images: 100 # ... but not from 100 photos on where every matched photo
+  two_view_tracks_below_partners: 4        # ... has at least 4 verified partners
   ba_global_ignore_redundant_points: false # true: growing BA without redundant points, all once at the end
   ground_resection: true       # pose left-out photos as leaves on the ground their registered neighbours see
   ground_resection_rounds: 5   # ... a leaf can be the neighbour of a photo in the next round

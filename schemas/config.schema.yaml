@@ -33,6 +33,8 @@ properties:
       init_max_forward_motion: {type: number, minimum: 0, maximum: 1}
       abs_pose_min_num_inliers: {type: integer, minimum: 6}
       two_view_tracks: {type: boolean}
+      two_view_tracks_dropped_from_images: {type: integer, minimum: 0}
+      two_view_tracks_below_partners: {type: integer, minimum: 0}
       ba_global_ignore_redundant_points: {type: boolean}
       ground_resection: {type: boolean}
       ground_resection_rounds: {type: integer, minimum: 1}

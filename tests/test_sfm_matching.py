@@ -8,7 +8,13 @@ import pycolmap
 
 from wrivinder.scene import check_images
 from wrivinder.sfm.features import extract
-from wrivinder.sfm.matching import largest_scale, match_scene, verified_pairs, write_reduced_database
+from wrivinder.sfm.matching import (
+    largest_scale,
+    match_scene,
+    partner_counts,
+    verified_pairs,
+    write_reduced_database,
+)
 from wrivinder.sfm.settings import SfmSettings
 
 
@@ -17,6 +23,11 @@ def test_largest_scale_reads_affine_and_similarity_keypoints():
     assert largest_scale(affine, 2).tolist() == [1, 2]
     similarity = np.array([[0, 0, 5, 0], [0, 0, 1, 0], [0, 0, 4, 0]], np.float32)
     assert largest_scale(similarity, 1).tolist() == [0]
+
+
+def test_partner_counts_count_each_photo_of_a_pair():
+    counts = partner_counts({("a", "b"), ("a", "c"), ("b", "c"), ("a", "d")}, ["a", "b", "c", "d", "e"])
+    assert counts == {"a": 3, "b": 2, "c": 2, "d": 1, "e": 0}
 
 
 def _features(images, tmp_path, settings):

@@ -1,5 +1,7 @@
 """SfM on the tiny synthetic scene, and its refusal to go on with too little."""
 
+from dataclasses import replace
+
 import numpy as np
 import pandas as pd
 import pycolmap
@@ -9,7 +11,7 @@ from PIL import Image
 from wrivinder.errors import StageError
 from wrivinder.io import read_json
 from wrivinder.sfm.features import camera_groups
-from wrivinder.sfm.reconstruct import incremental_options, run_sfm
+from wrivinder.sfm.reconstruct import incremental_options, keeps_two_view_tracks, run_sfm
 from wrivinder.sfm.settings import SfmSettings
 from wrivinder.world2model import camera_centres, world2model
 
@@ -61,15 +63,34 @@ def test_other_pairing_and_mapper_paths(tiny_scene, tmp_path, overrides):
 
 
 def test_two_view_tracks_are_triangulated_when_asked(tiny_scene, tmp_path):
-    """Points seen by two photos only are kept (sfm.two_view_tracks), COLMAP's default drops them."""
-    points = {}
-    for keep in (False, True):
-        out = tmp_path / str(keep)
-        run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", SfmSettings(two_view_tracks=keep, threads=1))
+    """Points seen by two photos only are kept (sfm.two_view_tracks) while some photo has fewer
+    verified partners than sfm.two_view_tracks_below_partners; COLMAP's default drops them."""
+    points, reports = {}, {}
+    for keep, below in ((False, 1000), (True, 1000), (True, 1)):
+        out = tmp_path / f"{keep}{below}"
+        settings = SfmSettings(two_view_tracks=keep, two_view_tracks_below_partners=below,
+                               two_view_tracks_dropped_from_images=3, threads=1)
+        reports[keep, below] = run_sfm(tiny_scene / "images", out / "sparse", out / "sfm.json", settings)
         rec = pycolmap.Reconstruction(out / "sparse")
-        points[keep] = [p.track.length() for p in rec.points3D.values()]
-    assert len(points[True]) > len(points[False])
-    assert sum(n == 2 for n in points[True]) > sum(n == 2 for n in points[False])
+        points[keep, below] = [p.track.length() for p in rec.points3D.values()]
+    assert len(points[True, 1000]) > len(points[False, 1000])
+    assert sum(n == 2 for n in points[True, 1000]) > sum(n == 2 for n in points[False, 1000])
+    two_view = {key: sum(n == 2 for n in lengths) for key, lengths in points.items()}
+    assert two_view[True, 1] < two_view[True, 1000], "every photo has a partner: two-view points are dropped"
+    assert [reports[k]["two_view_tracks"] for k in sorted(reports)] == [False, False, True]
+
+
+@pytest.mark.parametrize("partners, below, dropped_from, keep", [
+    ({"a": 5, "b": 9, "c": 0}, 4, 3, False),  # the photo without a verified pair does not count
+    ({"a": 3, "b": 9, "c": 9}, 4, 3, True),
+    ({"a": 0, "b": 0}, 4, 2, False),
+    ({"a": 3, "b": 9}, 0, 2, False),
+    ({"a": 5, "b": 9, "c": 9}, 4, 4, True),  # too few photos to drop them
+])
+def test_two_view_tracks_follow_the_weakest_matched_photo(partners, below, dropped_from, keep):
+    settings = SfmSettings(two_view_tracks_below_partners=below, two_view_tracks_dropped_from_images=dropped_from)
+    assert keeps_two_view_tracks(partners, settings) is keep
+    assert not keeps_two_view_tracks(partners, replace(settings, two_view_tracks=False))
 
 
 def test_mapper_settings_reach_pycolmap():

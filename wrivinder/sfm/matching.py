@@ -103,6 +103,15 @@ def verified_pairs(database) -> set[tuple[str, str]]:
     return {(a, b) if a < b else (b, a) for a, b, _ in verified_pair_inliers(database)}
 
 
+def partner_counts(pairs, names) -> dict[str, int]:
+    """How many partners each photo of ``names`` has in ``pairs`` (name pairs; 0: none)."""
+    counts = dict.fromkeys(names, 0)
+    for pair in pairs:
+        for name in pair:
+            counts[name] = counts.get(name, 0) + 1
+    return counts
+
+
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:
     """Indices (ascending) of the ``n`` keypoints of largest scale: the most repeatable
     across viewpoints, and the ones a coarse look at the photo would see. Columns are

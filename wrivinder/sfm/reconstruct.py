@@ -17,7 +17,7 @@ from ..scene import check_images
 from .features import extract
 from .ground_resection import LeafPhoto, pose_left_out
 from .left_out_features import redetect_left_out
-from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, verified_pairs
+from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, partner_counts, verified_pairs
 from .model import write_ground_posed
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
@@ -68,6 +68,18 @@ def _final_adjustment(settings: SfmSettings) -> pycolmap.BundleAdjustmentOptions
 MAPPERS = {"incremental": _incremental_mapping, "global": _global_mapping}  # sfm.mapper -> pycolmap's mapper
 
 
+def keeps_two_view_tracks(partners: dict[str, int], settings: SfmSettings) -> bool:
+    """Whether the mapper triangulates points seen by two photos only (``partners``: each photo's
+    verified partners). When asked for (``sfm.two_view_tracks``), they are dropped only from a
+    scene of ``sfm.two_view_tracks_dropped_from_images`` photos on, where every photo with a
+    verified pair has at least ``sfm.two_view_tracks_below_partners``: no pose needs them there,
+    and they slow a large scene's mapping. A photo with no verified pair cannot register either
+    way and does not count."""
+    weakest = min((n for n in partners.values() if n > 0), default=0)
+    return settings.two_view_tracks and (len(partners) < settings.two_view_tracks_dropped_from_images
+                                         or 0 < weakest < settings.two_view_tracks_below_partners)
+
+
 def map_models(database, images_dir, work: Path, settings: SfmSettings) -> dict:
     """Every model the mapper finds (id -> Reconstruction), written under ``work/models``."""
     if settings.mapper not in MAPPERS:
@@ -92,14 +104,29 @@ class SfmRun:
     cameras: list[dict]
     matching: MatchReport
     verified_pairs: int
+    two_view_tracks: bool  # whether the mapper kept points seen by two photos only (``keeps_two_view_tracks``)
     cross_pairs: list[dict]  # verified photo pairs across models (``models.cross_model_pairs``)
     leaves: list[LeafPhoto]  # photos posed on the ground after the mapping (``ground_resection``)
     turned: list[str]  # photos turned upright from their EXIF orientation
     seconds: dict
 
 
-def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
-    """Features, pairs, matches and mapping in the scratch folder ``work``; raises when no model."""
+@dataclass
+class MatchedPhotos:
+    """A scene's photos extracted and matched into ``database``: what the mapping starts from."""
+    images_dir: Path  # the photos as given
+    colmap_images: Path  # the folder the database's photos are read from (upright copies where turned)
+    database: Path
+    names: list[str]
+    cameras: list[dict]
+    turned: list[str]
+    matching: MatchReport
+    verified: set  # name pairs that passed verification
+    seconds: dict
+
+
+def match_photos(images_dir, work: Path, settings: SfmSettings) -> MatchedPhotos:
+    """Features, pairs and matches into ``work/database.db``."""
     images_dir, work = Path(images_dir), Path(work)
     pycolmap.set_random_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)
@@ -117,18 +144,28 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
     t = time.perf_counter()
     with Progress(f"sfm matching of {len(names)} photos"):
         matching = match_scene(names, database, work, settings, rng)
-    verified = len(verified_pairs(database))  # the database's own count includes the pairs that failed
+    verified = verified_pairs(database)  # the database's own count includes the pairs that failed
     seconds["matching"] = time.perf_counter() - t
     log.info("matching: %d pairs (%s, %d round(s)), %d verified in %.1f s", matching.pairs, matching.method,
-             matching.rounds, verified, seconds["matching"])
+             matching.rounds, len(verified), seconds["matching"])
+    return MatchedPhotos(images_dir, colmap_images, database, names, cameras, turned, matching, verified, seconds)
 
+
+def map_and_pose(matched: MatchedPhotos, work: Path, settings: SfmSettings) -> SfmRun:
+    """Mapping of the matched photos in ``work`` (which holds their database), then the left-out
+    photos posed on the ground; raises when no model."""
+    names, database, seconds = matched.names, matched.database, dict(matched.seconds)
+    partners = partner_counts(matched.verified, names)
+    mapping = replace(settings, two_view_tracks=keeps_two_view_tracks(partners, settings))
+    log.info("mapping with%s points seen by two photos only (fewest verified partners of a matched photo: %s)",
+             "" if mapping.two_view_tracks else "out", min((n for n in partners.values() if n), default=0))
     t = time.perf_counter()
     with Progress(f"sfm mapping ({settings.mapper})"):
-        models = sorted(map_models(database, colmap_images, work, settings).values(),
+        models = sorted(map_models(database, matched.colmap_images, work, mapping).values(),
                         key=lambda m: -m.num_reg_images())
     seconds["mapping"] = time.perf_counter() - t
     if not models:
-        raise StageError(f"{images_dir}: SfM found no model (no initial image pair with enough "
+        raise StageError(f"{matched.images_dir}: SfM found no model (no initial image pair with enough "
                          f"overlap among {len(names)} photos)")
     log.info("mapping: %d model(s) %s in %.1f s", len(models), [m.num_reg_images() for m in models],
              seconds["mapping"])
@@ -141,10 +178,16 @@ def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
         log.info("ground resection: %d left-out photo(s) posed on their neighbours' ground in %.1f s",
                  len(leaves), seconds["ground_resection"])
         if settings.left_out_redetect:
-            leaves += pose_redetected(models, database, colmap_images, names, work, settings, seconds,
+            leaves += pose_redetected(models, database, matched.colmap_images, names, work, settings, seconds,
                                        [leaf.image for leaf in leaves])
     cross = cross_model_pairs(database, models)
-    return SfmRun(names, models, cameras, matching, verified, cross, leaves, turned, seconds)
+    return SfmRun(names, models, matched.cameras, matched.matching, len(matched.verified), mapping.two_view_tracks,
+                  cross, leaves, matched.turned, seconds)
+
+
+def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
+    """Features, pairs, matches and mapping in the scratch folder ``work``; raises when no model."""
+    return map_and_pose(match_photos(images_dir, work, settings), Path(work), settings)
 
 
 def pose_redetected(models, database, images_dir, names, work, settings, seconds, posed_before) -> list[LeafPhoto]:
@@ -208,6 +251,7 @@ def run_sfm(images_dir, sparse_out, report_out, settings: SfmSettings, submodels
               "pairs": run.matching.pairs, "pair_selection": run.matching.method,
               "pair_rounds": run.matching.rounds, "prepass_pairs": run.matching.prepass_pairs,
               "prepass_verified": run.matching.prepass_verified, "verified_pairs": run.verified_pairs,
+              "two_view_tracks": run.two_view_tracks,
               "cameras": run.cameras, "exif_turned": run.turned, "mapper": settings.mapper, "seconds": run.seconds,
               "seconds_total": sum(run.seconds.values())}
     write_json(report_out, report)

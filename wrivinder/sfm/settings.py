@@ -37,6 +37,14 @@ class SfmSettings:
     # Triangulate points seen by only two photos (COLMAP ignores them by default). Where most
     # ground is seen twice (V2), they are what the next photo registers against.
     two_view_tracks: bool = True
+    # ... but not from this many photos on where every matched photo has this many verified
+    # partners (sfm/reconstruct.py, keeps_two_view_tracks): there no pose needs them, and they
+    # slow the mapping. On our four walks (160-300 photos) mapping CPU seconds 1.3-1.9x fewer,
+    # World2Model 0.037-0.049 m instead of 0.040-0.071 m. Smaller scenes gain little and lose a
+    # little (synth_density_04: 0.024 -> 0.025 m for 74 -> 67 s), so they keep them
+    # (benchmarks/README.md, session 21).
+    two_view_tracks_dropped_from_images: int = 100
+    two_view_tracks_below_partners: int = 4
     # True: while the model grows, global bundle adjustment leaves out points that others already
     # constrain, and one full adjustment of every point follows at the end. Mapping on
     # synth_area_02 (160 photos) 134 -> 99 s, World2Model 0.041 -> 0.043 m; on V2 no faster. Off:
