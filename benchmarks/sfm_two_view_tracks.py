@@ -4,8 +4,9 @@
 
 The photos are extracted and matched once (`wrivinder.sfm.reconstruct.match_photos`, config.yaml's
 sfm settings), then mapped and posed twice from copies of that database: with two-view tracks and
-without them. The record says which of the two `sfm.two_view_tracks_below_partners` picks (the
-fewest verified partners of a matched photo decides) and, per side, the models' photos, World2Model
+without them. The record says which of the two the rule picks
+(`wrivinder.sfm.reconstruct.keeps_two_view_tracks`: the scene's size and the fewest verified
+partners of a matched photo decide) and, per side, the models' photos, World2Model
 p67 and max against the scene's truth, the photos posed on the ground, and the mapping seconds and
 CPU seconds. One record per scene goes to benchmarks/results/sfm_two_view_tracks.jsonl.
 """
@@ -22,7 +23,7 @@ from benchmarks.common import append_record, cpu_clock, cpu_use, git_commit, mac
 from benchmarks.common import settings as workflow_settings
 from benchmarks.sfm_vs_defaults import score_models
 from wrivinder.ground_truth import scene_ground_truth
-from wrivinder.sfm.matching import partner_counts
+from wrivinder.sfm.matching import fewest_partners, partner_counts
 from wrivinder.sfm.reconstruct import keeps_two_view_tracks, map_and_pose, match_photos
 
 SIDES = {"with": {"two_view_tracks": True, "two_view_tracks_below_partners": 10 ** 9},
@@ -43,14 +44,13 @@ def main():
             (Path(work) / "matched").mkdir()
             matched = match_photos(root / "images", Path(work) / "matched", settings)
             partners = partner_counts(matched.verified, matched.names)
-            connected = sorted(n for n in partners.values() if n)
             record = {"date": datetime.datetime.now().isoformat(timespec="seconds"), "scene": scene,
                       "machine": machine(), "commit": git_commit(),
                       "command": f"python -m benchmarks.sfm_two_view_tracks {scene}", "ground_truth": gt_source,
                       "images_given": len(matched.names), "verified_pairs": len(matched.verified),
-                      "photos_without_partner": len(partners) - len(connected),
-                      "fewest_partners": connected[0] if connected else 0,
-                      "photos_with_3_partners_or_fewer": sum(n <= 3 for n in connected),
+                      "photos_without_partner": sum(n == 0 for n in partners.values()),
+                      "fewest_partners": fewest_partners(partners),
+                      "photos_with_3_partners_or_fewer": sum(0 < n <= 3 for n in partners.values()),
                       "below_partners": settings.two_view_tracks_below_partners,
                       "dropped_from_images": settings.two_view_tracks_dropped_from_images,
                       "rule_keeps": keeps_two_view_tracks(partners, settings),

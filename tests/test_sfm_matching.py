@@ -9,6 +9,7 @@ import pycolmap
 from wrivinder.scene import check_images
 from wrivinder.sfm.features import extract
 from wrivinder.sfm.matching import (
+    fewest_partners,
     largest_scale,
     match_scene,
     partner_counts,
@@ -28,6 +29,7 @@ def test_largest_scale_reads_affine_and_similarity_keypoints():
 def test_partner_counts_count_each_photo_of_a_pair():
     counts = partner_counts({("a", "b"), ("a", "c"), ("b", "c"), ("a", "d")}, ["a", "b", "c", "d", "e"])
     assert counts == {"a": 3, "b": 2, "c": 2, "d": 1, "e": 0}
+    assert fewest_partners(counts) == 1 and fewest_partners({"a": 0}) == 0
 
 
 def _features(images, tmp_path, settings):

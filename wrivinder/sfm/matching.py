@@ -112,6 +112,12 @@ def partner_counts(pairs, names) -> dict[str, int]:
     return counts
 
 
+def fewest_partners(counts: dict[str, int]) -> int:
+    """The fewest partners of a photo that has any (0 when none has): a photo with no verified
+    pair cannot register, so it is not the weakest link of the ones that can."""
+    return min((n for n in counts.values() if n > 0), default=0)
+
+
 def largest_scale(keypoints: np.ndarray, n: int) -> np.ndarray:
     """Indices (ascending) of the ``n`` keypoints of largest scale: the most repeatable
     across viewpoints, and the ones a coarse look at the photo would see. Columns are

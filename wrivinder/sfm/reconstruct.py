@@ -17,7 +17,7 @@ from ..scene import check_images
 from .features import extract
 from .ground_resection import LeafPhoto, pose_left_out
 from .left_out_features import redetect_left_out
-from .matching import MIN_VERIFIED_INLIERS, MatchReport, match_scene, partner_counts, verified_pairs
+from .matching import MIN_VERIFIED_INLIERS, MatchReport, fewest_partners, match_scene, partner_counts, verified_pairs
 from .model import write_ground_posed
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
@@ -75,7 +75,7 @@ def keeps_two_view_tracks(partners: dict[str, int], settings: SfmSettings) -> bo
     verified pair has at least ``sfm.two_view_tracks_below_partners``: no pose needs them there,
     and they slow a large scene's mapping. A photo with no verified pair cannot register either
     way and does not count."""
-    weakest = min((n for n in partners.values() if n > 0), default=0)
+    weakest = fewest_partners(partners)
     return settings.two_view_tracks and (len(partners) < settings.two_view_tracks_dropped_from_images
                                          or 0 < weakest < settings.two_view_tracks_below_partners)
 
@@ -158,7 +158,7 @@ def map_and_pose(matched: MatchedPhotos, work: Path, settings: SfmSettings) -> S
     partners = partner_counts(matched.verified, names)
     mapping = replace(settings, two_view_tracks=keeps_two_view_tracks(partners, settings))
     log.info("mapping with%s points seen by two photos only (fewest verified partners of a matched photo: %s)",
-             "" if mapping.two_view_tracks else "out", min((n for n in partners.values() if n), default=0))
+             "" if mapping.two_view_tracks else "out", fewest_partners(partners))
     t = time.perf_counter()
     with Progress(f"sfm mapping ({settings.mapper})"):
         models = sorted(map_models(database, matched.colmap_images, work, mapping).values(),
