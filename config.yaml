@@ -40,6 +40,8 @@ sfm:
   left_out_peak_threshold: 0.002   # ... SIFT's contrast threshold for them (COLMAP's default 0.0067)
   left_out_max_num_features: 16384
   left_out_candidates: 8       # ... each matched with the registered photos it had most matches with
+  top_down_views: true         # the photos left out after that: matched on top-down views of the ground ...
+  top_down_neighbours: 8       # ... with the registered photos within 8 in capture order (and the candidates above)
   min_registered_fraction: 0.5 # fewer photos in geolocated models is an error, not a silent bad result
   min_model_images: 10         # smaller models than this are not geolocated (each costs a splat and a search)
 

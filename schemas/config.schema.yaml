@@ -42,6 +42,8 @@ properties:
       left_out_peak_threshold: {type: number, exclusiveMinimum: 0}
       left_out_max_num_features: {type: integer, minimum: 1}
       left_out_candidates: {type: integer, minimum: 0}
+      top_down_views: {type: boolean}
+      top_down_neighbours: {type: integer, minimum: 0}
       min_registered_fraction: {type: number, minimum: 0, maximum: 1}
       min_model_images: {type: integer, minimum: 3}
   splat:

@@ -50,6 +50,17 @@ def tiny_sfm(tmp_path_factory, tiny_scene, settings):
 
 
 @pytest.fixture(scope="session")
+def tiny_run(tiny_scene, tmp_path_factory):
+    """The tiny scene's SfM without the passes for left-out photos, with its database kept
+    (a test that changes the database copies it)."""
+    from wrivinder.sfm.reconstruct import reconstruct
+    from wrivinder.sfm.settings import SfmSettings
+
+    work = tmp_path_factory.mktemp("sfm_work")
+    return reconstruct(tiny_scene / "images", work, SfmSettings(threads=1, ground_resection=False)), work
+
+
+@pytest.fixture(scope="session")
 def tiny_splat(tmp_path_factory, tiny_sfm, tiny_scene):
     """A short splat training on the tiny scene (enough for the zenith stage to have splats)."""
     from wrivinder.splat.settings import SplatSettings

@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation
 from wrivinder.sfm.ground_plane import ground_patch, model_up
 from wrivinder.sfm.ground_resection import correspondences, epipolar_agreement, pose_from_ground, pose_left_out
 from wrivinder.sfm.matching import MIN_VERIFIED_INLIERS
-from wrivinder.sfm.reconstruct import pose_redetected, reconstruct
+from wrivinder.sfm.reconstruct import pose_redetected
 from wrivinder.sfm.settings import SfmSettings
 
 
@@ -34,13 +34,6 @@ def test_too_few_correspondences_pose_nothing():
     patch = ground_patch(rec, 1, [2], model_up(rec, rng), rng)
     corr = correspondences(rec, [(1, matches[:10])], lambda image_id: patch)
     assert pose_from_ground(left_pixels[corr.keypoints], corr.points, rec.cameras[1], 15) is None
-
-
-@pytest.fixture(scope="module")
-def tiny_run(tiny_scene, tmp_path_factory):
-    """The tiny scene's SfM without the resection, with its database kept."""
-    work = tmp_path_factory.mktemp("sfm_work")
-    return reconstruct(tiny_scene / "images", work, SfmSettings(threads=1, ground_resection=False)), work
 
 
 @pytest.mark.parametrize("name", ["IMG_0001.jpg", "IMG_0006.jpg", "IMG_0012.jpg"])

@@ -91,7 +91,7 @@ def _plane_ransac(points, camera_centre, up, rng) -> np.ndarray | None:
 
 def _fit_plane(points, up) -> tuple[np.ndarray, np.ndarray]:
     centre = points.mean(axis=0)
-    normal = np.linalg.svd(points - centre)[2][2]
+    normal = np.linalg.svd(points - centre, full_matrices=False)[2][2]
     return centre, (normal if normal @ up > 0 else -normal)
 
 

@@ -123,8 +123,10 @@ def add_leaf(rec, image_id, name, camera_id, keypoints, pose, corr: Corresponden
         image = pycolmap.Image(name=name, keypoints=np.asarray(keypoints, np.float64), camera_id=camera_id,
                                image_id=image_id)
         rec.add_image_with_trivial_frame(image, pose)
-    camera = rec.cameras[camera_id]
     rows = np.flatnonzero(inliers)
+    if not len(rows):
+        return
+    camera = rec.cameras[camera_id]
     in_cam = corr.points[rows] @ pose.rotation.matrix().T + pose.translation
     projected = np.asarray(camera.img_from_cam(in_cam))
     error = np.linalg.norm(projected - np.asarray(keypoints)[corr.keypoints[rows]], axis=1)
@@ -154,6 +156,7 @@ class LeafPhoto:
     neighbours: list[str]
     round: int
     redetected: bool = False  # posed on its features extracted again, denser (sfm/left_out_features.py)
+    top_down: bool = False  # posed on top-down views of its neighbours' ground (sfm/top_down.py)
 
     def as_dict(self) -> dict:
         return dict(self.__dict__)

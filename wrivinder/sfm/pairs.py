@@ -25,8 +25,13 @@ def names_look_sequential(names) -> bool:
     return len(set(last)) == len(last)
 
 
+def capture_order(names) -> list[str]:
+    """The names by their numbers (IMG_2.jpg before IMG_10.jpg)."""
+    return sorted(names, key=_natural_key)
+
+
 def sequential_pairs(names, overlap: int) -> list[tuple[str, str]]:
-    ordered = sorted(names, key=_natural_key)
+    ordered = capture_order(names)
     return [(ordered[i], ordered[j]) for i in range(len(ordered))
             for j in range(i + 1, min(i + 1 + overlap, len(ordered)))]
 

@@ -16,11 +16,12 @@ from ..progress import Progress
 from ..scene import check_images
 from .features import extract
 from .ground_resection import LeafPhoto, pose_left_out
-from .left_out_features import redetect_left_out
+from .left_out_features import match_counts, redetect_left_out
 from .matching import MIN_VERIFIED_INLIERS, MatchReport, fewest_partners, match_scene, partner_counts, verified_pairs
 from .model import write_ground_posed
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
+from .top_down import pose_on_top_down
 from .upright import upright_folder
 
 log = logging.getLogger(__name__)
@@ -109,6 +110,7 @@ class SfmRun:
     leaves: list[LeafPhoto]  # photos posed on the ground after the mapping (``ground_resection``)
     turned: list[str]  # photos turned upright from their EXIF orientation
     seconds: dict
+    colmap_images: Path  # the folder the database's photos are read from (in ``work``)
 
 
 @dataclass
@@ -180,9 +182,11 @@ def map_and_pose(matched: MatchedPhotos, work: Path, settings: SfmSettings) -> S
         if settings.left_out_redetect:
             leaves += pose_redetected(models, database, matched.colmap_images, names, work, settings, seconds,
                                        [leaf.image for leaf in leaves])
+        if settings.top_down_views:
+            leaves += pose_top_down(models, database, matched.colmap_images, names, settings, seconds)
     cross = cross_model_pairs(database, models)
     return SfmRun(names, models, matched.cameras, matched.matching, len(matched.verified), mapping.two_view_tracks,
-                  cross, leaves, matched.turned, seconds)
+                  cross, leaves, matched.turned, seconds, matched.colmap_images)
 
 
 def reconstruct(images_dir, work: Path, settings: SfmSettings) -> SfmRun:
@@ -208,6 +212,16 @@ def pose_redetected(models, database, images_dir, names, work, settings, seconds
     seconds["left_out_redetect"] = time.perf_counter() - t
     log.info("left-out photos: %d extracted again with denser features, %d pairs matched, %d posed in %.1f s",
              len(left_out), pairs, len(leaves), seconds["left_out_redetect"])
+    return leaves
+
+
+def pose_top_down(models, database, images_dir, names, settings, seconds) -> list[LeafPhoto]:
+    """The photos no model holds yet, posed on top-down views of their neighbours' ground (``top_down``)."""
+    t = time.perf_counter()
+    leaves = pose_on_top_down(models, database, images_dir, names, match_counts(database), settings, settings.seed)
+    seconds["top_down_views"] = time.perf_counter() - t
+    log.info("top-down views of the ground: %d left-out photo(s) posed in %.1f s", len(leaves),
+             seconds["top_down_views"])
     return leaves
 
 

@@ -62,6 +62,11 @@ class SfmSettings:
     left_out_peak_threshold: float = 0.002
     left_out_max_num_features: int = 16384
     left_out_candidates: int = 8
+    # The photos left out after that are matched on top-down views of the ground with their
+    # registered neighbours (within this many photos in capture order, and the candidates above)
+    # and posed on those neighbours' ground (sfm/top_down.py).
+    top_down_views: bool = True
+    top_down_neighbours: int = 8
     min_registered_fraction: float = 0.5
     # Models after the largest with at least this many photos are geolocated on their own. Each
     # costs a full splat, render and placement search (about 12 min on 2 cores, whatever its size).

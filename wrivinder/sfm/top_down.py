@@ -1,0 +1,413 @@
+"""The photos still left out, matched with registered neighbours on top-down views of the ground.
+
+A photo that looks across a road at bare asphalt sees its ground at a slant that no neighbour
+shares, and SIFT on the photos themselves matches it at chance level: on V2, IMG_0050, 0102 and
+0134 have no verified pair at all, even with denser features (``left_out_features``). Seen from
+above, the same asphalt is the same picture in both photos up to a turn and a shift. So each
+registered neighbour's ground is drawn top-down, at one scale for the whole model, from its pose
+and its ground plane (``ground_plane``); the left-out photo's is drawn too, at each pitch over
+the ground that the model's photos are held at, since its own tilt is not known. Matches between
+the views that one turn and shift in the plane holds are the neighbour's ground points seen in
+the left-out photo, and an absolute pose from them (``ground_resection.pose_from_ground``) poses
+it. The photo's view is then drawn again from the pose found, matched and posed again, so that
+its last pose rests on views drawn from its own tilt and height.
+
+A pose must also hold the epipolar geometry of the photo's verified pairs with the model, as
+``ground_resection`` asks; where it has none, the view's matches are all it rests on. The photo
+joins its model as a leaf, as in ``ground_resection``, with its pose and no observations.
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pycolmap
+
+from .ground_plane import ground_patch, model_up
+from .ground_resection import (
+    MIN_EPIPOLAR_AGREEMENT,
+    STRONG_PAIR_MATCHES,
+    Correspondences,
+    LeafPhoto,
+    add_leaf,
+    epipolar_agreement,
+    pose_from_ground,
+)
+from .matching import MIN_VERIFIED_INLIERS, named_pair_values
+from .pairs import capture_order, names_look_sequential
+
+# The view: a pixel of 1/80 of the model's median camera height (2 cm at eye level), 6 heights
+# either side and from 0.6 to 8 heights ahead (1-13 m): farther ground is drawn from too few of
+# the photo's pixels to match.
+PIXEL_HEIGHTS = 1 / 80
+HALF_WIDTH_HEIGHTS = 6.0
+NEAR_HEIGHTS, FAR_HEIGHTS = 0.6, 8.0
+# The left-out photo's pitch is tried in steps of 6 degrees over the model's photos' pitches
+# (2nd to 98th percentile, each within half a step of one tried), with no roll; the views drawn again
+# from the pose found then take it to its own. (Views of twice the pixel, a quarter of the
+# cost, lose the asphalt's grain: on V2 two of five photos then find no match at any pitch.)
+PITCH_STEP_DEG = 6.0
+# SIFT on the views at a low contrast threshold (asphalt is faint), mutual nearest neighbours
+# passing Lowe's ratio test, and a turn, shift and scale in RANSAC within 3 view pixels (6 cm at
+# eye level); a neighbour counts with this many matches that hold it, at a scale within 1.5x of 1
+# (a pitch tried 3 degrees off scales the view by less). Views that share no ground hold at most
+# 10 such matches on V2, at any scale; many more at a scale near 0, all on one spot.
+CONTRAST_THRESHOLD = 0.01
+RATIO = 0.85
+RANSAC_PX = 3.0
+MIN_VIEW_MATCHES = 15
+MAX_SCALE_RATIO = 1.5
+# A neighbour's ground counts only where its camera stands within 25 % of the median height of
+# the neighbours' cameras over their ground: a plane far from that is not the ground (on V2 a few
+# photos' planes put the camera 0.1-0.4 of the usual height above it, or 1.6 times it).
+MAX_HEIGHT_ERROR = 0.25
+# The view drawn from the pose found, matched and posed again, this many times; on the last, a
+# neighbour counts only where its view matches at a scale within 5 % of 1 (both views drawn at
+# the right height), the sign that its ground and the photo's pose agree.
+REDRAWS = 2
+MAX_SCALE_ERROR = 0.05
+
+
+@dataclass(frozen=True)
+class ViewGrid:
+    """Where the top-down views sample the ground, in model units in each photo's own frame on
+    its ground: x to its right, y ahead, the origin below the camera."""
+    pixel: float
+    xs: np.ndarray  # (W,) column centres
+    ys: np.ndarray  # (H,) row centres, far to near
+
+    @classmethod
+    def for_height(cls, height: float) -> "ViewGrid":
+        pixel = PIXEL_HEIGHTS * height
+        xs = np.arange(-HALF_WIDTH_HEIGHTS * height, HALF_WIDTH_HEIGHTS * height, pixel)
+        ys = np.arange(FAR_HEIGHTS * height, NEAR_HEIGHTS * height, -pixel)
+        return cls(pixel, xs, ys)
+
+    def ground_xy(self, view_xy) -> np.ndarray:
+        """(K, 2) ground x, y of view pixels (x right, y down)."""
+        view_xy = np.asarray(view_xy, np.float64).reshape(-1, 2)
+        return np.c_[self.xs[0] + view_xy[:, 0] * self.pixel, self.ys[0] - view_xy[:, 1] * self.pixel]
+
+
+@dataclass(frozen=True)
+class GroundFrame:
+    """A photo's frame on its ground: ``cam_from_local`` turns x right, y ahead, z up into the
+    camera's axes; the camera is ``height`` above ``foot``; ``right`` and ``ahead`` are the
+    model's directions of x and y."""
+    cam_from_local: np.ndarray
+    height: float
+    foot: np.ndarray
+    right: np.ndarray
+    ahead: np.ndarray
+
+    @classmethod
+    def of_pose(cls, cam_from_world: np.ndarray, centre, normal, height: float) -> "GroundFrame":
+        """From a camera-from-world rotation, the camera's centre and its ground's up and height."""
+        axis = cam_from_world[2] - (cam_from_world[2] @ normal) * normal  # the optical axis on the ground
+        ahead = axis / np.linalg.norm(axis)
+        right = np.cross(ahead, normal)
+        return cls(cam_from_world @ np.stack([right, ahead, normal], axis=1), height,
+                   np.asarray(centre) - height * normal, right, ahead)
+
+    @classmethod
+    def of_pitch(cls, pitch_deg: float, height: float) -> "GroundFrame":
+        """A camera looking ahead, ``pitch_deg`` up (negative: down), with no roll."""
+        c, s = np.cos(np.radians(pitch_deg)), np.sin(np.radians(pitch_deg))
+        level = np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]])  # x right, y down, z ahead
+        return cls(np.array([[1.0, 0, 0], [0, c, s], [0, -s, c]]) @ level, height, np.zeros(3),
+                   np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+
+    @property
+    def normal(self) -> np.ndarray:
+        return np.cross(self.right, self.ahead)
+
+    def pitch_deg(self) -> float:
+        return float(np.degrees(np.arcsin(np.clip(self.cam_from_local[2, 2], -1, 1))))
+
+    def photo_xy(self, camera: pycolmap.Camera, ground_xy) -> np.ndarray:
+        """(K, 2) photo pixels (COLMAP's convention) of ground points; NaN behind the camera."""
+        ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
+        in_cam = np.c_[ground_xy, np.full(len(ground_xy), -self.height)] @ self.cam_from_local.T
+        out = np.full((len(ground_xy), 2), np.nan)
+        front = in_cam[:, 2] > 0.05 * self.height
+        if front.any():
+            out[front] = np.asarray(camera.img_from_cam(in_cam[front]))
+        return out
+
+    def world(self, ground_xy) -> np.ndarray:
+        ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
+        return self.foot + ground_xy[:, :1] * self.right + ground_xy[:, 1:2] * self.ahead
+
+
+def draw_view(photo: np.ndarray, camera: pycolmap.Camera, frame: GroundFrame, grid: ViewGrid):
+    """The photo's ground drawn top-down on ``grid`` (grey), and the mask of the pixels it covers."""
+    gx, gy = np.meshgrid(grid.xs, grid.ys)
+    xy = frame.photo_xy(camera, np.c_[gx.ravel(), gy.ravel()]) - 0.5  # COLMAP's pixel centres are at .5
+    map_x = np.nan_to_num(xy[:, 0], nan=-1.0).reshape(gx.shape).astype(np.float32)
+    map_y = np.nan_to_num(xy[:, 1], nan=-1.0).reshape(gx.shape).astype(np.float32)
+    view = cv2.remap(photo, map_x, map_y, cv2.INTER_LINEAR, borderValue=0)
+    covered = (map_x >= 0) & (map_y >= 0) & (map_x <= photo.shape[1] - 1) & (map_y <= photo.shape[0] - 1)
+    return view, covered
+
+
+class ViewFeatures:
+    """A view's SIFT keypoints (K, 2) and descriptors."""
+
+    def __init__(self, view: np.ndarray, covered: np.ndarray):
+        mask = cv2.erode(covered.astype(np.uint8) * 255, np.ones((9, 9), np.uint8))
+        found, self.descriptors = cv2.SIFT_create(contrastThreshold=CONTRAST_THRESHOLD).detectAndCompute(view, mask)
+        self.xy = np.array([k.pt for k in found], np.float64).reshape(-1, 2)
+        self._index = None
+
+    def __len__(self) -> int:
+        return len(self.xy)
+
+    def index(self) -> cv2.FlannBasedMatcher:
+        """FLANN kd-trees over the descriptors, built once (a registered photo's view is matched
+        with many); one thread at a time may ask it."""
+        if self._index is None:
+            self._index = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
+            self._index.add([self.descriptors])
+            self._index.train()
+        return self._index
+
+
+def view_matches(a: ViewFeatures, b: ViewFeatures) -> tuple[np.ndarray, float]:
+    """(M, 2) indices of ``a``'s and ``b``'s keypoints, each the other's nearest and passing the
+    ratio test both ways, that one turn, shift and scale between the views holds; and that scale.
+    ``b`` is the view matched with many (its kd-trees are kept)."""
+    if len(a) < MIN_VIEW_MATCHES or len(b) < MIN_VIEW_MATCHES:
+        return np.zeros((0, 2), np.int64), 0.0
+    forward = _ratio_nearest(b.index().knnMatch(a.descriptors, k=2))
+    if len(forward) < MIN_VIEW_MATCHES:
+        return np.zeros((0, 2), np.int64), 0.0
+    matched = sorted(set(forward.values()))  # asked back, exactly, only for these: the rest cannot pair
+    nearest = cv2.BFMatcher(cv2.NORM_L2).knnMatch(b.descriptors[matched], a.descriptors, k=2)
+    backward = {matched[k]: i for k, i in _ratio_nearest(nearest).items()}
+    pairs = np.array([(i, j) for i, j in forward.items() if backward.get(j) == i], np.int64).reshape(-1, 2)
+    if len(pairs) < MIN_VIEW_MATCHES:
+        return np.zeros((0, 2), np.int64), 0.0
+    cv2.setRNGSeed(0)
+    similarity, inliers = cv2.estimateAffinePartial2D(a.xy[pairs[:, 0]], b.xy[pairs[:, 1]], method=cv2.RANSAC,
+                                                      ransacReprojThreshold=RANSAC_PX, maxIters=5000)
+    if similarity is None:
+        return np.zeros((0, 2), np.int64), 0.0
+    return pairs[inliers.ravel() > 0], float(np.sqrt(abs(np.linalg.det(similarity[:, :2]))))
+
+
+def _ratio_nearest(knn) -> dict[int, int]:
+    return {m.queryIdx: m.trainIdx for m, n in (p for p in knn if len(p) == 2) if m.distance < RATIO * n.distance}
+
+
+@dataclass
+class Neighbour:
+    """A registered photo's top-down view and the frame it was drawn in."""
+    image_id: int
+    name: str
+    frame: GroundFrame
+    features: ViewFeatures
+
+
+def pitch_range(frames: list[GroundFrame]) -> np.ndarray:
+    """The pitches to try a left-out photo at: the model's photos' (module constants)."""
+    pitches = [frame.pitch_deg() for frame in frames]
+    low, high = np.percentile(pitches, [2, 98])
+    steps = int(np.ceil((high - low) / PITCH_STEP_DEG))  # centred on the span: each within half a step
+    return (low + high) / 2 + PITCH_STEP_DEG * (np.arange(steps + 1) - steps / 2)
+
+
+def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours, min_inliers, scale_checked, pool):
+    """The pose (and its correspondences) from the photo's view drawn in ``frame`` matched
+    with the neighbours' views; None when too few hold."""
+    features = ViewFeatures(*draw_view(photo, camera, frame, grid))
+    pixels, points, used = [], [], []
+    matched = pool.map(lambda neighbour: view_matches(features, neighbour.features), neighbours)
+    for neighbour, (pairs, scale) in zip(neighbours, matched):
+        if len(pairs) < MIN_VIEW_MATCHES or not 1 / MAX_SCALE_RATIO <= scale <= MAX_SCALE_RATIO or (
+                scale_checked and abs(scale - 1) > MAX_SCALE_ERROR):
+            continue
+        pixels.append(frame.photo_xy(camera, grid.ground_xy(features.xy[pairs[:, 0]])))
+        points.append(neighbour.frame.world(grid.ground_xy(neighbour.features.xy[pairs[:, 1]])))
+        used.append((neighbour, len(pairs)))
+    if not used:
+        return None
+    pixels, points = np.concatenate(pixels), np.concatenate(points)
+    finite = np.isfinite(pixels).all(axis=1)
+    found = pose_from_ground(pixels[finite], points[finite], camera, min_inliers)
+    return None if found is None else (*found, used)
+
+
+def pose_from_views(photo, camera, neighbours: list[Neighbour], grid: ViewGrid, pitches, height: float,
+                    min_inliers: int, pool):
+    """(camera-from-world pose, inliers, [(neighbour, view matches)]) of a left-out photo from
+    its neighbours' views, or None. The pitches are tried from the middle of ``pitches`` outward;
+    the first whose pose still holds when the photo's view is redrawn from it is kept. ``pool``
+    matches the neighbours' views in threads."""
+    for pitch in sorted(pitches, key=lambda p: abs(p - np.median(pitches))):
+        found = _pose_on_views(photo, camera, GroundFrame.of_pitch(pitch, height), grid, neighbours, min_inliers,
+                               False, pool)
+        for redraw in range(REDRAWS):
+            if found is None:
+                break
+            pose, _, used = found
+            ground = max(used, key=lambda u: u[1])[0].frame
+            centre = pose.inverse().translation
+            frame = GroundFrame.of_pose(pose.rotation.matrix(), centre, ground.normal,
+                                        float(ground.normal @ (centre - ground.foot)))
+            found = _pose_on_views(photo, camera, frame, grid, neighbours, min_inliers, redraw == REDRAWS - 1, pool)
+        if found is not None:
+            return found
+    return None
+
+
+def view_neighbours(photo: str, order: list[str] | None, registered: set, counts: dict, sequential: int,
+                    candidates: int) -> list[str]:
+    """The registered photos whose ground a left-out photo may share: its ``sequential``
+    capture-order neighbours either side (``order``: the capture order, None when the names do
+    not follow it), then the ``candidates`` it had the most raw matches with."""
+    near = []
+    if order is not None:
+        k = order.index(photo)
+        near = [name for name in order[max(0, k - sequential):k + sequential + 1] if name in registered]
+    count = lambda other: counts.get((photo, other) if photo < other else (other, photo), 0)  # noqa: E731
+    strongest = [other for other in sorted(registered, key=lambda o: (-count(o), o))[:candidates] if count(other)]
+    return list(dict.fromkeys(near + strongest))
+
+
+class _ModelViews:
+    """One model's registered photos as top-down views, drawn when first asked for."""
+
+    def __init__(self, rec, images_dir, partners: dict, rng):
+        self.rec, self.images_dir, self.partners, self.rng = rec, images_dir, partners, rng
+        self.up = model_up(rec, rng)
+        self.by_name = {rec.image(i).name: i for i in rec.reg_image_ids()}
+        self._frames, self._views = {}, {}
+
+    def frame(self, name: str) -> GroundFrame | None:
+        """The photo's frame on the ground its points and its partners' fix: level with the model
+        (a plane fitted to one photo's ground tilts by a few degrees, and its view with it), at the
+        median height of the camera over those points."""
+        if name not in self._frames:
+            image_id = self.by_name[name]
+            image = self.rec.image(image_id)
+            patch = ground_patch(self.rec, image_id, self.partners.get(image_id, []), self.up, self.rng)
+            centre = image.projection_center()
+            self._frames[name] = None if patch is None else GroundFrame.of_pose(
+                image.cam_from_world().rotation.matrix(), centre, self.up,
+                float(np.median((centre - patch.points) @ self.up)))
+        return self._frames[name]
+
+    def neighbour(self, name: str, grid: ViewGrid) -> Neighbour | None:
+        if (name, grid.pixel) not in self._views:
+            found = self.frame(name)
+            self._views[name, grid.pixel] = None
+            if found is not None:
+                image_id = self.by_name[name]
+                camera = self.rec.cameras[self.rec.image(image_id).camera_id]
+                photo = cv2.imread(str(self.images_dir / name), cv2.IMREAD_GRAYSCALE)
+                self._views[name, grid.pixel] = Neighbour(image_id, name, found,
+                                                          ViewFeatures(*draw_view(photo, camera, found, grid)))
+        return self._views[name, grid.pixel]
+
+
+@dataclass
+class _LeftOut:
+    """What posing the left-out photos reads from the database, once for every model."""
+    names: list[str]
+    order: list[str] | None  # the capture order, when the names follow it
+    counts: dict  # raw matches of each matched pair (sorted names)
+    verified: list  # (name a, name b, (M, 2) inlier matches) of each verified pair
+    images: dict  # name -> the database's pycolmap.Image
+    keypoints: dict  # name -> (K, 2) pixels
+    check_pairs: bool  # whether a pose must hold the photo's verified pairs with the model
+
+
+def pose_on_top_down(models: list[pycolmap.Reconstruction], database, images_dir, names, counts: dict,
+                     settings, seed: int, check_verified_pairs: bool = True) -> list[LeafPhoto]:
+    """Pose, in ``models`` (largest first, changed in place), the photos none of them registered,
+    each on the top-down views of its neighbours in the first model it poses in. ``counts``: raw
+    matches of each matched pair (sorted names). ``check_verified_pairs`` False measures what the
+    views alone give, as for a photo with no verified pair (benchmarks/sfm_top_down.py)."""
+    registered = {model.image(i).name for model in models for i in model.reg_image_ids()}
+    if all(name in registered for name in names):
+        return []
+    db = pycolmap.Database.open(str(database))
+    try:
+        images = {image.name: image for image in db.read_all_images()}
+        keypoints = {name: np.asarray(db.read_keypoints(images[name].image_id))[:, :2].astype(np.float64)
+                     for name in names}
+    finally:
+        db.close()
+    verified = [(a, b, np.asarray(g.inlier_matches)) for a, b, g in
+                named_pair_values(database, pycolmap.Database.read_two_view_geometries)
+                if len(g.inlier_matches) >= MIN_VERIFIED_INLIERS]
+    scene = _LeftOut(names, capture_order(names) if names_look_sequential(names) else None, counts, verified,
+                     images, keypoints, check_verified_pairs)
+    rng = np.random.default_rng(seed)
+    leaves = []
+    with ThreadPoolExecutor(max(1, settings.threads)) as pool:  # OpenCV draws and matches without the GIL
+        for k, rec in enumerate(models):
+            posed = registered | {leaf.image for leaf in leaves}
+            left_out = [name for name in names if name not in posed]
+            leaves += _pose_in_model(rec, k, left_out, scene, Path(images_dir), settings, rng, pool)
+    return leaves
+
+
+def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng, pool) -> list[LeafPhoto]:
+    in_model = {rec.image(i).name for i in rec.reg_image_ids()}
+    ids = {name: scene.images[name].image_id for name in in_model}
+    partners = {}
+    for a, b, _ in scene.verified:
+        if a in in_model and b in in_model:
+            partners.setdefault(ids[a], []).append(ids[b])
+            partners.setdefault(ids[b], []).append(ids[a])
+    views = _ModelViews(rec, images_dir, partners, rng)
+    if views.up is None:
+        return []
+    near_of = {photo: view_neighbours(photo, scene.order, in_model, scene.counts, settings.top_down_neighbours,
+                                      settings.left_out_candidates) for photo in left_out}
+    frames = [frame for name in sorted(set().union(*near_of.values())) if (frame := views.frame(name))]
+    if not frames:
+        return []
+    height = float(np.median([frame.height for frame in frames]))
+    level = lambda frame: frame is not None and abs(frame.height / height - 1) <= MAX_HEIGHT_ERROR  # noqa: E731
+    grid, pitches = ViewGrid.for_height(height), pitch_range([frame for frame in frames if level(frame)])
+    leaves = []
+    for photo, near in near_of.items():
+        image = scene.images[photo]
+        if image.camera_id not in rec.cameras or not rec.exists_rig(image.camera_id):
+            continue  # a camera no registered photo shares has no calibration to pose with
+        camera = rec.cameras[image.camera_id]
+        neighbours = list(pool.map(lambda name: views.neighbour(name, grid),
+                                   [name for name in near if level(views.frame(name))]))
+        found = pose_from_views(cv2.imread(str(images_dir / photo), cv2.IMREAD_GRAYSCALE), camera, neighbours, grid,
+                                pitches, height, settings.abs_pose_min_num_inliers, pool)
+        if found is None or (scene.check_pairs and not _holds_verified_pairs(rec, photo, found[0], camera, scene, ids)):
+            continue
+        pose, inliers, used = found
+        add_leaf(rec, image.image_id, photo, image.camera_id, scene.keypoints[photo], pose,
+                 Correspondences(np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0, np.int64), []),
+                 np.zeros(0, bool))
+        leaves.append(LeafPhoto(photo, k, int(inliers.sum()), len(inliers), len(inliers),
+                                [neighbour.name for neighbour, _ in used], 0, top_down=True))
+    return leaves
+
+
+def _holds_verified_pairs(rec, photo, pose, camera, scene: _LeftOut, ids) -> bool:
+    """Whether the pose holds the epipolar geometry of the photo's verified pairs with the model's
+    photos, as ``ground_resection`` asks: the pair with most matches and every one of at least
+    STRONG_PAIR_MATCHES (true when it has none)."""
+    keypoints = scene.keypoints
+    pairs = sorted(((b, m) if a == photo else (a, m[:, ::-1]) for a, b, m in scene.verified
+                    if (a == photo and b in ids) or (b == photo and a in ids)), key=lambda p: -len(p[1]))
+    for rank, (other, matches) in enumerate(pairs):
+        if rank and len(matches) < STRONG_PAIR_MATCHES:
+            break
+        neighbour = rec.image(ids[other])
+        if epipolar_agreement(pose, neighbour.cam_from_world(), camera, keypoints[photo][matches[:, 0]],
+                              rec.cameras[neighbour.camera_id],
+                              keypoints[other][matches[:, 1]]) < MIN_EPIPOLAR_AGREEMENT:
+            return False
+    return True
