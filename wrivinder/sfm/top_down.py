@@ -166,7 +166,7 @@ class ViewFeatures:
 
     def index(self) -> cv2.FlannBasedMatcher:
         """FLANN kd-trees over the descriptors, built once (a registered photo's view is matched
-        with many); one thread at a time may ask it."""
+        with many); one thread at a time may search them."""
         if self._index is None:
             self._index = cv2.FlannBasedMatcher({"algorithm": 1, "trees": 4}, {"checks": 32})
             self._index.add([self.descriptors])
@@ -382,6 +382,8 @@ def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng,
         camera = rec.cameras[image.camera_id]
         neighbours = list(pool.map(lambda name: views.neighbour(name, grid),
                                    [name for name in near if level(views.frame(name))]))
+        for neighbour in neighbours:  # FLANN builds its trees from the C library's one random
+            neighbour.features.index()  # sequence: here, in order, so that a run is repeatable
         found = pose_from_views(cv2.imread(str(images_dir / photo), cv2.IMREAD_GRAYSCALE), camera, neighbours, grid,
                                 pitches, height, settings.abs_pose_min_num_inliers, pool)
         if found is None or (scene.check_pairs and not _holds_verified_pairs(rec, photo, found[0], camera, scene, ids)):
