@@ -4,8 +4,9 @@ A photo that looks across a road at bare asphalt sees its ground at a slant that
 shares, and SIFT on the photos themselves matches it at chance level: on V2, IMG_0050, 0102 and
 0134 have no verified pair at all, even with denser features (``left_out_features``). Seen from
 above, the same asphalt is the same picture in both photos up to a turn and a shift. So each
-registered neighbour's ground is drawn top-down, at one scale for the whole model, from its pose
-and its ground plane (``ground_plane``); the left-out photo's is drawn too, at each pitch over
+registered neighbour's ground is drawn top-down, at one scale for the whole model, from its pose,
+level with the model's up and at its camera's height over the ground points it sees
+(``ground_plane``); the left-out photo's is drawn too, at each pitch over
 the ground that the model's photos are held at, since its own tilt is not known. Matches between
 the views that one turn and shift in the plane holds are the neighbour's ground points seen in
 the left-out photo, and an absolute pose from them (``ground_resection.pose_from_ground``) poses
@@ -13,8 +14,11 @@ it. The photo's view is then drawn again from the pose found, matched and posed 
 its last pose rests on views drawn from its own tilt and height.
 
 A pose must also hold the epipolar geometry of the photo's verified pairs with the model, as
-``ground_resection`` asks; where it has none, the view's matches are all it rests on. The photo
-joins its model as a leaf, as in ``ground_resection``, with its pose and no observations.
+``ground_resection`` asks; where it has none, the view's matches are all it rests on. That is
+safe on flat ground only: on R1 (drone photos over roofs and trees) the views alone posed
+registered photos taken out of the model 0.5-4.4 m off, and their pairs refused every such pose
+(benchmarks/README.md, session 22). The photo joins its model as a leaf, as in
+``ground_resection``, with its pose and no observations.
 """
 
 from concurrent.futures import ThreadPoolExecutor
