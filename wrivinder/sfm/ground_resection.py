@@ -74,6 +74,22 @@ def epipolar_agreement(cam_from_world, neighbour_from_world, camera, xy, neighbo
     return float(np.mean(error_px <= MAX_EPIPOLAR_PX))
 
 
+def holds_pairs(rec, cam_from_world, camera, xy, pairs) -> bool:
+    """Whether a photo posed at ``cam_from_world`` holds the epipolar geometry of its pairs with
+    registered photos: the pair with the most matches and every one of at least
+    STRONG_PAIR_MATCHES (module constants). ``xy``: the photo's keypoint pixels; ``pairs``:
+    (registered image id, (M, 2) matches: its keypoint, the photo's), most matches first."""
+    for rank, (image_id, matches) in enumerate(pairs):
+        if rank and len(matches) < STRONG_PAIR_MATCHES:
+            break
+        neighbour = rec.image(image_id)
+        neighbour_xy = np.array([neighbour.points2D[int(a)].xy for a in matches[:, 0]])
+        if epipolar_agreement(cam_from_world, neighbour.cam_from_world(), camera, xy[matches[:, 1]],
+                              rec.cameras[neighbour.camera_id], neighbour_xy) < MIN_EPIPOLAR_AGREEMENT:
+            return False
+    return True
+
+
 @dataclass
 class Correspondences:
     """A left-out photo's keypoints matched to registered photos, with their 3-D points."""
@@ -227,19 +243,10 @@ def _pose_round(rec, model_index, pairs, images, registered_anywhere, db, min_in
         if pose is None:
             continue
         cam_from_world, inliers = pose
-        checked = [found[0]] + [source for source in found[1:] if len(source[1]) >= STRONG_PAIR_MATCHES]
-        if min(_agreement(rec, source, matches, cam_from_world, image.camera_id, keypoints)
-               for source, matches in checked) < MIN_EPIPOLAR_AGREEMENT:
+        if not holds_pairs(rec, cam_from_world, rec.cameras[image.camera_id], keypoints, found):
             continue
         add_leaf(rec, left, image.name, image.camera_id, keypoints, cam_from_world, corr, inliers)
         leaves.append(LeafPhoto(image.name, model_index, int(inliers.sum()), len(corr.keypoints),
                                 int((corr.point_ids < 0).sum()),
                                 [images[i].name for i, _ in found], round_index))
     return leaves
-
-
-def _agreement(rec, source, matches, cam_from_world, camera_id, keypoints) -> float:
-    neighbour = rec.image(source)
-    return epipolar_agreement(cam_from_world, neighbour.cam_from_world(), rec.cameras[camera_id],
-                              keypoints[matches[:, 1]], rec.cameras[neighbour.camera_id],
-                              np.array([neighbour.points2D[int(a)].xy for a in matches[:, 0]]))

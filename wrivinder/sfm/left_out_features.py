@@ -26,6 +26,13 @@ def match_counts(database) -> dict[tuple[str, str], int]:
             for a, b, matches in named_pair_values(database, pycolmap.Database.read_all_matches)}
 
 
+def strongest_partners(photo, others, counts, n: int) -> list[str]:
+    """The ``n`` of ``others`` that ``photo`` had the most raw matches with (``counts``, by sorted
+    names; ties by name), leaving out those it did not match at all."""
+    count = lambda other: counts.get((photo, other) if photo < other else (other, photo), 0)  # noqa: E731
+    return [other for other in sorted(others, key=lambda o: (-count(o), o))[:n] if count(other) > 0]
+
+
 def retry_pairs(names, left_out, registered, counts, candidates: int, sequential: int) -> list[tuple[str, str]]:
     """Each left-out photo with the ``candidates`` registered photos it had the most raw
     matches with, its ``sequential`` capture-order neighbours either side when the names follow
@@ -34,8 +41,7 @@ def retry_pairs(names, left_out, registered, counts, candidates: int, sequential
     count = lambda a, b: counts.get((a, b) if a < b else (b, a), 0)  # noqa: E731
     pairs = []
     for photo in left_out:
-        best = sorted(registered, key=lambda other: (-count(photo, other), other))[:candidates]
-        pairs += [(photo, other) for other in best if count(photo, other) > 0]
+        pairs += [(photo, other) for other in strongest_partners(photo, registered, counts, candidates)]
         pairs += [(photo, other) for other in left_out if other != photo and count(photo, other) > 0]
     if sequential and names_look_sequential(names):
         left = set(left_out)

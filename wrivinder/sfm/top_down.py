@@ -30,15 +30,8 @@ import numpy as np
 import pycolmap
 
 from .ground_plane import ground_patch, model_up
-from .ground_resection import (
-    MIN_EPIPOLAR_AGREEMENT,
-    STRONG_PAIR_MATCHES,
-    Correspondences,
-    LeafPhoto,
-    add_leaf,
-    epipolar_agreement,
-    pose_from_ground,
-)
+from .ground_resection import Correspondences, LeafPhoto, add_leaf, holds_pairs, pose_from_ground
+from .left_out_features import strongest_partners
 from .matching import MIN_VERIFIED_INLIERS, named_pair_values
 from .pairs import capture_order, names_look_sequential
 
@@ -275,9 +268,7 @@ def view_neighbours(photo: str, order: list[str] | None, registered: set, counts
     if order is not None:
         k = order.index(photo)
         near = [name for name in order[max(0, k - sequential):k + sequential + 1] if name in registered]
-    count = lambda other: counts.get((photo, other) if photo < other else (other, photo), 0)  # noqa: E731
-    strongest = [other for other in sorted(registered, key=lambda o: (-count(o), o))[:candidates] if count(other)]
-    return list(dict.fromkeys(near + strongest))
+    return list(dict.fromkeys(near + strongest_partners(photo, registered, counts, candidates)))
 
 
 class _ModelViews:
@@ -304,27 +295,27 @@ class _ModelViews:
         return self._frames[name]
 
     def neighbour(self, name: str, grid: ViewGrid) -> Neighbour | None:
-        if (name, grid.pixel) not in self._views:
+        """Its view on ``grid`` (the model's one grid), or None where it has no ground frame."""
+        if name not in self._views:
             found = self.frame(name)
-            self._views[name, grid.pixel] = None
+            self._views[name] = None
             if found is not None:
                 image_id = self.by_name[name]
                 camera = self.rec.cameras[self.rec.image(image_id).camera_id]
                 photo = cv2.imread(str(self.images_dir / name), cv2.IMREAD_GRAYSCALE)
-                self._views[name, grid.pixel] = Neighbour(image_id, name, found,
-                                                          ViewFeatures(*draw_view(photo, camera, found, grid)))
-        return self._views[name, grid.pixel]
+                self._views[name] = Neighbour(image_id, name, found,
+                                              ViewFeatures(*draw_view(photo, camera, found, grid)))
+        return self._views[name]
 
 
 @dataclass
 class _LeftOut:
     """What posing the left-out photos reads from the database, once for every model."""
-    names: list[str]
     order: list[str] | None  # the capture order, when the names follow it
     counts: dict  # raw matches of each matched pair (sorted names)
     verified: list  # (name a, name b, (M, 2) inlier matches) of each verified pair
     images: dict  # name -> the database's pycolmap.Image
-    keypoints: dict  # name -> (K, 2) pixels
+    keypoints: dict  # left-out photo's name -> its (K, 2) keypoint pixels
     check_pairs: bool  # whether a pose must hold the photo's verified pairs with the model
 
 
@@ -341,13 +332,13 @@ def pose_on_top_down(models: list[pycolmap.Reconstruction], database, images_dir
     try:
         images = {image.name: image for image in db.read_all_images()}
         keypoints = {name: np.asarray(db.read_keypoints(images[name].image_id))[:, :2].astype(np.float64)
-                     for name in names}
+                     for name in names if name not in registered}
     finally:
         db.close()
     verified = [(a, b, np.asarray(g.inlier_matches)) for a, b, g in
                 named_pair_values(database, pycolmap.Database.read_two_view_geometries)
                 if len(g.inlier_matches) >= MIN_VERIFIED_INLIERS]
-    scene = _LeftOut(names, capture_order(names) if names_look_sequential(names) else None, counts, verified,
+    scene = _LeftOut(capture_order(names) if names_look_sequential(names) else None, counts, verified,
                      images, keypoints, check_verified_pairs)
     rng = np.random.default_rng(seed)
     leaves = []
@@ -390,7 +381,8 @@ def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng,
             neighbour.features.index()  # sequence: here, in order, so that a run is repeatable
         found = pose_from_views(cv2.imread(str(images_dir / photo), cv2.IMREAD_GRAYSCALE), camera, neighbours, grid,
                                 pitches, height, settings.abs_pose_min_num_inliers, pool)
-        if found is None or (scene.check_pairs and not _holds_verified_pairs(rec, photo, found[0], camera, scene, ids)):
+        if found is None or (scene.check_pairs and not holds_pairs(rec, found[0], camera, scene.keypoints[photo],
+                                                                   _verified_pairs(photo, scene, ids))):
             continue
         pose, inliers, used = found
         add_leaf(rec, image.image_id, photo, image.camera_id, scene.keypoints[photo], pose,
@@ -401,19 +393,9 @@ def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng,
     return leaves
 
 
-def _holds_verified_pairs(rec, photo, pose, camera, scene: _LeftOut, ids) -> bool:
-    """Whether the pose holds the epipolar geometry of the photo's verified pairs with the model's
-    photos, as ``ground_resection`` asks: the pair with most matches and every one of at least
-    STRONG_PAIR_MATCHES (true when it has none)."""
-    keypoints = scene.keypoints
-    pairs = sorted(((b, m) if a == photo else (a, m[:, ::-1]) for a, b, m in scene.verified
-                    if (a == photo and b in ids) or (b == photo and a in ids)), key=lambda p: -len(p[1]))
-    for rank, (other, matches) in enumerate(pairs):
-        if rank and len(matches) < STRONG_PAIR_MATCHES:
-            break
-        neighbour = rec.image(ids[other])
-        if epipolar_agreement(pose, neighbour.cam_from_world(), camera, keypoints[photo][matches[:, 0]],
-                              rec.cameras[neighbour.camera_id],
-                              keypoints[other][matches[:, 1]]) < MIN_EPIPOLAR_AGREEMENT:
-            return False
-    return True
+def _verified_pairs(photo, scene: "_LeftOut", ids) -> list[tuple[int, np.ndarray]]:
+    """The photo's verified pairs with the model's photos, as ``ground_resection.holds_pairs``
+    takes them: (image id, matches: its keypoint, the photo's), most matches first."""
+    pairs = [(ids[b], m[:, ::-1]) if a == photo else (ids[a], m) for a, b, m in scene.verified
+             if (a == photo and b in ids) or (b == photo and a in ids)]
+    return sorted(pairs, key=lambda pair: -len(pair[1]))
