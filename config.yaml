@@ -23,6 +23,8 @@ sfm:
   graph_sequential_overlap: 4
   max_graph_rounds: 20         # ... then two-hop neighbours of verified pairs, until none is new
   graph_max_partners: 12       # ... among each photo's 12 strongest partners (a dense walk has dozens)
+  graph_keypoint_chains: true  # ... where a keypoint of the photo between them is matched in both pairs
+  graph_chain_free_below: 3    # ... or where a photo has fewer than 3 verified partners yet
   retrieval_k: 20
   vlad_words: 64
   sequential_overlap: 16       # 8 bent synth_area_02 (forced to retrieval) in 4 of 4 mapping runs; 16: 0 of 4

@@ -25,6 +25,8 @@ properties:
       graph_sequential_overlap: {type: integer, minimum: 0}
       max_graph_rounds: {type: integer, minimum: 1}
       graph_max_partners: {type: integer, minimum: 2}
+      graph_keypoint_chains: {type: boolean}
+      graph_chain_free_below: {type: integer, minimum: 0}
       retrieval_k: {type: integer, minimum: 1}
       vlad_words: {type: integer, minimum: 2}
       sequential_overlap: {type: integer, minimum: 0}

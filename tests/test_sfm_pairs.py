@@ -2,6 +2,7 @@ import numpy as np
 
 from wrivinder.sfm.pairs import (
     exhaustive_pairs,
+    keypoint_chained,
     names_look_sequential,
     retrieval_pairs,
     sequential_pairs,
@@ -51,3 +52,20 @@ def test_two_hop_pairs_link_only_the_strongest_partners():
     assert two_hop_pairs(hub) == {("middle", "strong"), ("middle", "weak"), ("strong", "weak")}
     assert two_hop_pairs(hub, max_partners=2) == {("middle", "strong")}
     assert two_hop_pairs(hub + [("weak", "other", 20)], max_partners=2) == {("middle", "strong"), ("hub", "other")}
+
+
+def _matches(*pairs):
+    return np.array(pairs, np.int64).reshape(-1, 2)
+
+
+def test_keypoint_chained_keeps_pairs_linked_through_one_keypoint():
+    """a and c both match b's keypoint 7 (a chain through b); d matches other keypoints of b."""
+    verified = [("a", "b", _matches((1, 7), (2, 8))), ("b", "c", _matches((7, 3))), ("b", "d", _matches((9, 4))),
+                ("a", "x", _matches((5, 0))), ("c", "x", _matches((6, 1))), ("d", "x", _matches((0, 2)))]
+    proposals = {("a", "c"), ("a", "d"), ("c", "d")}
+    assert keypoint_chained(proposals, verified, free_below=0) == {("a", "c")}
+    # a photo with fewer than free_below partners keeps all of its proposals: d has 2
+    assert keypoint_chained(proposals, verified, free_below=3) == proposals
+    # the link may be through any partner the two share: here x's keypoint 1, matched by c and d
+    through_x = verified[:-1] + [("d", "x", _matches((3, 1)))]
+    assert keypoint_chained(proposals, through_x, free_below=0) == {("a", "c"), ("c", "d")}

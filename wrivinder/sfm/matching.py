@@ -11,7 +11,11 @@ pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all
 matching verifies, every photo with any verified pair among them (benchmarks/README.md).
 A photo proposes pairs among only its ``graph_max_partners`` strongest partners: on our
 dense 160-photo walk, where a photo has dozens, proposing among all of them matched 6,625
-pairs for 1,960 verified; 12 partners match 2,132 and keep every photo.
+pairs for 1,960 verified; 12 partners match 2,132 and keep every photo. A two-hop pair is
+matched only where a keypoint of the photo between them is matched in both its pairs
+(``pairs.keypoint_chained``), or where one of the two has fewer than
+``graph_chain_free_below`` partners yet: on V2, 2,280 pairs -> 1,768, 6 of 769 verified pairs
+lost (none with 30 inliers or more), 145 of 150 photos posed as before.
 Above ``exhaustive_max_images``, VLAD retrieval plus sequential neighbours.
 """
 
@@ -24,6 +28,7 @@ import pycolmap
 
 from .pairs import (
     exhaustive_pairs,
+    keypoint_chained,
     names_look_sequential,
     retrieval_pairs,
     sequential_pairs,
@@ -98,6 +103,14 @@ def verified_pair_inliers(database) -> list[tuple[str, str, int]]:
     return [(a, b, n) for a, b, n in pair_inliers(database) if n >= MIN_VERIFIED_INLIERS]
 
 
+def verified_pair_matches(database) -> list[tuple[str, str, np.ndarray]]:
+    """(name a, name b, (M, 2) inlier matches: a's keypoint, b's) of the pairs that passed
+    verification."""
+    return [(a, b, np.asarray(g.inlier_matches)) for a, b, g in
+            named_pair_values(database, pycolmap.Database.read_two_view_geometries)
+            if len(g.inlier_matches) >= MIN_VERIFIED_INLIERS]
+
+
 def verified_pairs(database) -> set[tuple[str, str]]:
     """Name pairs (sorted) whose two-view geometry passed verification."""
     return {(a, b) if a < b else (b, a) for a, b, _ in verified_pair_inliers(database)}
@@ -164,7 +177,10 @@ def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchRepor
         rounds += 1
         match_listed(database, sorted(new), work / f"pairs{rounds}.txt", settings.threads, settings.seed)
         matched |= new
-        new = two_hop_pairs(verified_pair_inliers(database), settings.graph_max_partners) - matched
+        verified = verified_pair_matches(database)
+        new = two_hop_pairs([(a, b, len(m)) for a, b, m in verified], settings.graph_max_partners) - matched
+        if settings.graph_keypoint_chains:
+            new = keypoint_chained(new, verified, settings.graph_chain_free_below)
     return MatchReport(len(matched), method + "+two_hop", rounds, len(exhaustive_pairs(names)), prepass_verified)
 
 

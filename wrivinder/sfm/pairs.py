@@ -3,6 +3,7 @@ by a VLAD descriptor built from the scene's own SIFT features, and the two-hop n
 pairs already verified (``matching`` decides which a scene gets)."""
 
 import re
+from collections import defaultdict
 
 import numpy as np
 from scipy.cluster.vq import kmeans2
@@ -91,4 +92,24 @@ def two_hop_pairs(pairs, max_partners: int | None = None) -> set[tuple[str, str]
     for linked in partners.values():
         ordered = sorted(b for _, b in sorted(set(linked))[:max_partners])
         out.update((a, c) for i, a in enumerate(ordered) for c in ordered[i + 1:])
+    return out
+
+
+def keypoint_chained(proposals, verified, free_below: int) -> set[tuple[str, str]]:
+    """The proposed pairs (a, c) that a keypoint of some photo b links: matched with a keypoint
+    of a in the verified pair (a, b) and with one of c in (b, c). Two photos that see the same
+    spot of a third are likely to see each other; two that see different ends of it rarely are
+    (on V2, 3 % of such two-hop pairs verify). A photo with fewer than ``free_below`` verified
+    partners keeps every pair proposed to it: its few links are where a walk breaks.
+    ``verified``: (name a, name b, (M, 2) inlier matches: a's keypoint, b's)."""
+    matched_with = defaultdict(dict)  # photo -> partner -> the photo's keypoints matched with it
+    for a, b, matches in verified:
+        matched_with[a][b] = set(np.asarray(matches)[:, 0].tolist())
+        matched_with[b][a] = set(np.asarray(matches)[:, 1].tolist())
+    out = set()
+    for a, c in proposals:
+        if min(len(matched_with[a]), len(matched_with[c])) < free_below or any(
+                not matched_with[b][a].isdisjoint(matched_with[b][c])
+                for b in matched_with[a].keys() & matched_with[c].keys()):
+            out.add((a, c))
     return out

@@ -25,6 +25,12 @@ class SfmSettings:
     # the most inliers: on our 160-photo walk 6,625 -> 2,132 pairs, SfM 560 -> 334 s, World2Model
     # 0.040 -> 0.065 m (the long baselines go); V2 keeps its model (benchmarks/README.md, session 18).
     graph_max_partners: int = 12
+    # ... and a two-hop pair is matched only where a keypoint of the photo between them is
+    # matched in both its pairs, unless one photo has fewer than graph_chain_free_below partners:
+    # on V2 2,280 -> 1,768 pairs, 6 of 769 verified pairs lost, none of 30 inliers or more
+    # (benchmarks/README.md, session 23).
+    graph_keypoint_chains: bool = True
+    graph_chain_free_below: int = 3
     retrieval_k: int = 20
     vlad_words: int = 64
     sequential_overlap: int = 16
