@@ -5,16 +5,20 @@ import cv2
 import numpy as np
 import pycolmap
 import pytest
+from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 
 from wrivinder.sfm.left_out_features import match_counts
 from wrivinder.sfm.settings import SfmSettings
 from wrivinder.sfm.top_down import (
     MIN_VIEW_MATCHES,
+    OFF_GROUND_PX,
     GroundFrame,
+    Neighbour,
     ViewFeatures,
     ViewGrid,
     draw_view,
+    pitch_order,
     pitch_range,
     pose_on_top_down,
     view_matches,
@@ -56,6 +60,27 @@ def test_a_turned_camera_draws_the_ground_in_its_own_frame():
     world = posed.world([[0.5, 4.0]])[0]
     in_cam = posed.cam_from_local @ turn.T @ (world - centre)
     assert np.asarray(CAMERA.img_from_cam(in_cam[None]))[0] == pytest.approx(posed.photo_xy(CAMERA, [[0.5, 4.0]])[0])
+
+
+def test_a_pixels_ray_meets_the_ground_where_the_frame_draws_it():
+    frame = GroundFrame.of_pitch(-20.0, 1.6)
+    ground = np.array([[0.0, 4.0], [-2.5, 9.0], [3.0, 1.5]])
+    assert frame.ground_of(CAMERA, frame.photo_xy(CAMERA, ground)) == pytest.approx(ground)
+    assert np.isnan(frame.ground_of(CAMERA, [[320.0, 0.0]])).all()  # above the horizon at -20 deg
+    grid = ViewGrid.for_height(1.6)  # 1-13 m ahead, 9.6 m either side
+    assert grid.holds(np.r_[ground, [[0.0, 14.0], [10.0, 4.0], [np.nan, np.nan]]]).tolist() == [
+        True, True, True, False, False, False]
+
+
+def test_a_neighbours_ground_is_refused_where_its_photo_sees_a_point_off_the_ground():
+    """A roof point the neighbour sees at some pixel: ground cast there is not used; ground
+    elsewhere, where the photo sees no point off its ground, is."""
+    frame = GroundFrame.of_pitch(-20.0, 1.6)
+    roof_at, bare = [0.0, 4.0], [1.5, 6.0]
+    roof_px = frame.photo_xy(CAMERA, [roof_at])[0] + [0.5 * OFF_GROUND_PX, 0]
+    neighbour = Neighbour(1, "n.jpg", frame, None, CAMERA, cKDTree([roof_px]), 0.5)
+    assert neighbour.on_ground(np.array([roof_at, bare])).tolist() == [False, True]
+    assert Neighbour(1, "n.jpg", frame, None, CAMERA, None, 0.0).on_ground(np.array([roof_at])).tolist() == [True]
 
 
 def test_a_photo_of_a_textured_ground_is_drawn_back_as_that_texture():
@@ -103,6 +128,13 @@ def test_the_pitches_tried_span_the_models_photos():
     pitches = pitch_range([GroundFrame.of_pitch(p, 1.6) for p in held])
     assert np.allclose(np.diff(pitches), 6.0) and len(pitches) == 4
     assert np.abs(held[:, None] - pitches[None]).min(axis=1).max() <= 3.0 + 1e-9  # each within half a step
+
+
+def test_the_pitches_the_neighbours_are_held_at_are_tried_first():
+    pitches = [-32.0, -26.0, -20.0, -14.0, -8.0]
+    neighbours = [GroundFrame.of_pitch(p, 1.6) for p in (-27.0, -25.5, -13.0)]
+    assert pitch_order(pitches, neighbours) == [-26.0, -14.0, -20.0, -32.0, -8.0]
+    assert pitch_order(pitches, [])[0] == -20.0  # no neighbour: from the middle outward
 
 
 def test_neighbours_are_the_nearest_in_capture_order_then_the_strongest_matches():

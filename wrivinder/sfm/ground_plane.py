@@ -101,7 +101,7 @@ def ground_patch(rec, image_id, partner_ids, up, rng) -> GroundPatch | None:
     little of its own; None when no plane of enough ground points fits."""
     ids = set()
     for i in (image_id, *partner_ids):
-        ids |= {p.point3D_id for p in rec.image(i).points2D if p.has_point3D()}
+        ids |= {p.point3D_id for p in rec.image(i).get_observation_points2D()}
     if len(ids) < MIN_GROUND_POINTS:
         return None
     xyz = np.array([rec.points3D[i].xyz for i in sorted(ids)])

@@ -16,9 +16,13 @@ its last pose rests on views drawn from its own tilt and height.
 A pose must also hold the epipolar geometry of the photo's verified pairs with the model, as
 ``ground_resection`` asks; where it has none, the view's matches are all it rests on. That is
 safe on flat ground only: on R1 (drone photos over roofs and trees) the views alone posed
-registered photos taken out of the model 0.5-4.4 m off, and their pairs refused every such pose
-(benchmarks/README.md, session 22). The photo joins its model as a leaf, as in
-``ground_resection``, with its pose and no observations.
+registered photos taken out of the model 0.6-8.7 m off, and their pairs refused every such pose
+(benchmarks/README.md, sessions 22-23). So a match is not used where an SfM point the neighbour
+sees near it stands off the plane it is cast on, and a photo with no verified pair uses only
+neighbours whose views draw mostly ground. On R1 that leaves 2 of 11 such poses, but one of
+them can still be 4.5 m off (the truth itself is 0.5 m off), and V2's SfM still poses its five. The photo joins its
+model as a leaf, as in ``ground_resection``, with its pose and no observations; cameras_gps.csv
+marks it ``top_down``.
 """
 
 from concurrent.futures import ThreadPoolExecutor
@@ -28,11 +32,12 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pycolmap
+from scipy.spatial import cKDTree
 
 from .ground_plane import ground_patch, model_up
 from .ground_resection import Correspondences, LeafPhoto, add_leaf, holds_pairs, pose_from_ground
 from .left_out_features import strongest_partners
-from .matching import MIN_VERIFIED_INLIERS, named_pair_values
+from .matching import verified_pair_matches
 from .pairs import capture_order, names_look_sequential
 
 # The view: a pixel of 1/80 of the model's median camera height (2 cm at eye level), 6 heights
@@ -65,6 +70,20 @@ MAX_HEIGHT_ERROR = 0.25
 # the right height), the sign that its ground and the photo's pose agree.
 REDRAWS = 2
 MAX_SCALE_ERROR = 0.05
+# A match counts only where the model does not say the neighbour's pixel is off its ground: no
+# SfM point the neighbour sees within OFF_GROUND_PX of it stands more than OFF_GROUND_HEIGHTS
+# camera heights (16 cm at eye level) above or below the plane it is cast on: a roof or a tree
+# seen from a drone, a car at eye level. Bare asphalt holds few points, so a match with none near
+# is kept, and the views are what places it.
+OFF_GROUND_PX = 8.0
+OFF_GROUND_HEIGHTS = 0.1
+# For a photo with no verified pair with the model, whose views are all its pose rests on, a
+# neighbour's view is used only where at most this share of the SfM points its photo sees on
+# the view's ground stand off it: the view draws a plane, and from a drone the ground 1-8
+# heights ahead is roofs and trees. Per photo, that share is at most 0.09-0.10 for 9 photos in 10
+# on V1 and V2 (eye level) and at least 0.31 for 9 in 10 on R1 (drone; benchmarks/README.md,
+# session 23).
+MAX_OFF_GROUND_SHARE = 0.25
 
 
 @dataclass(frozen=True)
@@ -81,6 +100,12 @@ class ViewGrid:
         xs = np.arange(-HALF_WIDTH_HEIGHTS * height, HALF_WIDTH_HEIGHTS * height, pixel)
         ys = np.arange(FAR_HEIGHTS * height, NEAR_HEIGHTS * height, -pixel)
         return cls(pixel, xs, ys)
+
+    def holds(self, ground_xy) -> np.ndarray:
+        """Which ground points (x, y in a photo's frame) the views sample."""
+        ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
+        return ((np.abs(ground_xy[:, 0]) <= self.xs[-1]) & (ground_xy[:, 1] <= self.ys[0])
+                & (ground_xy[:, 1] >= self.ys[-1]))
 
     def ground_xy(self, view_xy) -> np.ndarray:
         """(K, 2) ground x, y of view pixels (x right, y down)."""
@@ -131,6 +156,16 @@ class GroundFrame:
         front = in_cam[:, 2] > 0.05 * self.height
         if front.any():
             out[front] = np.asarray(camera.img_from_cam(in_cam[front]))
+        return out
+
+    def ground_of(self, camera: pycolmap.Camera, photo_xy) -> np.ndarray:
+        """(K, 2) ground x, y where the rays of photo pixels (COLMAP's convention) meet the
+        ground; NaN where a ray does not point down."""
+        rays = np.c_[np.asarray(camera.cam_from_img(np.asarray(photo_xy, np.float64).reshape(-1, 2))),
+                     np.ones(len(photo_xy))] @ self.cam_from_local  # in the local frame
+        down = rays[:, 2] < -1e-9
+        out = np.full((len(rays), 2), np.nan)
+        out[down] = rays[down, :2] * (self.height / -rays[down, 2:3])
         return out
 
     def world(self, ground_xy) -> np.ndarray:
@@ -200,11 +235,23 @@ def _ratio_nearest(knn) -> dict[int, int]:
 
 @dataclass
 class Neighbour:
-    """A registered photo's top-down view and the frame it was drawn in."""
+    """A registered photo's top-down view and the frame it was drawn in, with the pixels of the
+    SfM points it sees off that frame's ground."""
     image_id: int
     name: str
     frame: GroundFrame
     features: ViewFeatures
+    camera: pycolmap.Camera
+    off_ground: cKDTree | None  # None: it sees no point off its ground
+    off_ground_share: float  # of the points it sees on its view's ground, the share off it
+
+    def on_ground(self, ground_xy) -> np.ndarray:
+        """Which of the ground points (x, y in its frame) no point off the ground stands near
+        in its photo."""
+        if self.off_ground is None or not len(ground_xy):
+            return np.ones(len(ground_xy), bool)
+        near = self.off_ground.query_ball_point(self.frame.photo_xy(self.camera, ground_xy), OFF_GROUND_PX)
+        return np.array([not found for found in near], bool)
 
 
 def pitch_range(frames: list[GroundFrame]) -> np.ndarray:
@@ -213,6 +260,15 @@ def pitch_range(frames: list[GroundFrame]) -> np.ndarray:
     low, high = np.percentile(pitches, [2, 98])
     steps = int(np.ceil((high - low) / PITCH_STEP_DEG))  # centred on the span: each within half a step
     return (low + high) / 2 + PITCH_STEP_DEG * (np.arange(steps + 1) - steps / 2)
+
+
+def pitch_order(pitches, frames: list[GroundFrame]) -> list[float]:
+    """``pitches`` in the order to try them: first those most of the neighbours' cameras are held
+    at (within half a step), as a photo of a walk is held much as the photos beside it are; then
+    from the middle of ``pitches`` outward."""
+    held = np.array([frame.pitch_deg() for frame in frames])
+    near = lambda pitch: int(np.sum(np.abs(held - pitch) <= PITCH_STEP_DEG / 2))  # noqa: E731
+    return sorted(pitches, key=lambda pitch: (-near(pitch), abs(pitch - np.median(pitches))))
 
 
 def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours, min_inliers, scale_checked, pool):
@@ -225,9 +281,13 @@ def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours
         if len(pairs) < MIN_VIEW_MATCHES or not 1 / MAX_SCALE_RATIO <= scale <= MAX_SCALE_RATIO or (
                 scale_checked and abs(scale - 1) > MAX_SCALE_ERROR):
             continue
-        pixels.append(frame.photo_xy(camera, grid.ground_xy(features.xy[pairs[:, 0]])))
-        points.append(neighbour.frame.world(grid.ground_xy(neighbour.features.xy[pairs[:, 1]])))
-        used.append((neighbour, len(pairs)))
+        ground = grid.ground_xy(neighbour.features.xy[pairs[:, 1]])
+        kept = neighbour.on_ground(ground)
+        if kept.sum() < MIN_VIEW_MATCHES:
+            continue
+        pixels.append(frame.photo_xy(camera, grid.ground_xy(features.xy[pairs[kept, 0]])))
+        points.append(neighbour.frame.world(ground[kept]))
+        used.append((neighbour, int(kept.sum())))
     if not used:
         return None
     pixels, points = np.concatenate(pixels), np.concatenate(points)
@@ -239,10 +299,10 @@ def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours
 def pose_from_views(photo, camera, neighbours: list[Neighbour], grid: ViewGrid, pitches, height: float,
                     min_inliers: int, pool):
     """(camera-from-world pose, inliers, [(neighbour, view matches)]) of a left-out photo from
-    its neighbours' views, or None. The pitches are tried from the middle of ``pitches`` outward;
-    the first whose pose still holds when the photo's view is redrawn from it is kept. ``pool``
-    matches the neighbours' views in threads."""
-    for pitch in sorted(pitches, key=lambda p: abs(p - np.median(pitches))):
+    its neighbours' views, or None. The pitches are tried in ``pitch_order``; the first whose pose
+    still holds when the photo's view is redrawn from it is kept. ``pool`` matches the neighbours'
+    views in threads."""
+    for pitch in pitch_order(pitches, [neighbour.frame for neighbour in neighbours]):
         found = _pose_on_views(photo, camera, GroundFrame.of_pitch(pitch, height), grid, neighbours, min_inliers,
                                False, pool)
         for redraw in range(REDRAWS):
@@ -303,9 +363,22 @@ class _ModelViews:
                 image_id = self.by_name[name]
                 camera = self.rec.cameras[self.rec.image(image_id).camera_id]
                 photo = cv2.imread(str(self.images_dir / name), cv2.IMREAD_GRAYSCALE)
-                self._views[name] = Neighbour(image_id, name, found,
-                                              ViewFeatures(*draw_view(photo, camera, found, grid)))
+                view = ViewFeatures(*draw_view(photo, camera, found, grid))
+                self._views[name] = Neighbour(image_id, name, found, view, camera,
+                                              *self._off_ground(image_id, camera, found, grid))
         return self._views[name]
+
+
+    def _off_ground(self, image_id: int, camera, frame: GroundFrame, grid: ViewGrid) -> tuple[cKDTree | None, float]:
+        """The pixels of the photo's SfM points that stand off its frame's ground
+        (``OFF_GROUND_HEIGHTS``), and their share among those seen on the view's ground."""
+        seen = self.rec.image(image_id).get_observation_points2D()
+        xyz = np.array([self.rec.points3D[p.point3D_id].xyz for p in seen]).reshape(-1, 3)
+        xy = np.array([p.xy for p in seen]).reshape(-1, 2)
+        off = np.abs((xyz - frame.foot) @ frame.normal) > OFF_GROUND_HEIGHTS * frame.height
+        in_view = grid.holds(frame.ground_of(camera, xy))
+        share = float(off[in_view].mean()) if in_view.any() else 0.0
+        return (cKDTree(xy[off]) if off.any() else None), share
 
 
 @dataclass
@@ -335,9 +408,7 @@ def pose_on_top_down(models: list[pycolmap.Reconstruction], database, images_dir
                      for name in names if name not in registered}
     finally:
         db.close()
-    verified = [(a, b, np.asarray(g.inlier_matches)) for a, b, g in
-                named_pair_values(database, pycolmap.Database.read_two_view_geometries)
-                if len(g.inlier_matches) >= MIN_VERIFIED_INLIERS]
+    verified = verified_pair_matches(database)
     scene = _LeftOut(capture_order(names) if names_look_sequential(names) else None, counts, verified,
                      images, keypoints, check_verified_pairs)
     rng = np.random.default_rng(seed)
@@ -375,14 +446,15 @@ def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng,
         if image.camera_id not in rec.cameras or not rec.exists_rig(image.camera_id):
             continue  # a camera no registered photo shares has no calibration to pose with
         camera = rec.cameras[image.camera_id]
-        neighbours = list(pool.map(lambda name: views.neighbour(name, grid),
-                                   [name for name in near if level(views.frame(name))]))
+        pairs = _verified_pairs(photo, scene, ids) if scene.check_pairs else []
+        neighbours = [neighbour for neighbour in pool.map(lambda name: views.neighbour(name, grid),
+                                                          [name for name in near if level(views.frame(name))])
+                      if pairs or neighbour.off_ground_share <= MAX_OFF_GROUND_SHARE]  # views alone: on ground
         for neighbour in neighbours:  # FLANN builds its trees from the C library's one random
             neighbour.features.index()  # sequence: here, in order, so that a run is repeatable
         found = pose_from_views(cv2.imread(str(images_dir / photo), cv2.IMREAD_GRAYSCALE), camera, neighbours, grid,
                                 pitches, height, settings.abs_pose_min_num_inliers, pool)
-        if found is None or (scene.check_pairs and not holds_pairs(rec, found[0], camera, scene.keypoints[photo],
-                                                                   _verified_pairs(photo, scene, ids))):
+        if found is None or (pairs and not holds_pairs(rec, found[0], camera, scene.keypoints[photo], pairs)):
             continue
         pose, inliers, used = found
         add_leaf(rec, image.image_id, photo, image.camera_id, scene.keypoints[photo], pose,

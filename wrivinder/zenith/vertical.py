@@ -85,6 +85,11 @@ def joint_plane_vertical(ground, centres, up_hint):
     return _orient(vectors[:, 0], up_hint), values[0] / max(values[1], 1e-12)
 
 
+def _cross(u, v) -> np.ndarray:
+    """np.cross of two 3-vectors, to the bit, at a twentieth of its cost (it is called per trial)."""
+    return np.array([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]])
+
+
 def ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_deg=30.0, below=None):
     """Plane with the most inliers among ``points`` whose normal is within ``max_tilt_deg`` of the
     hint (and, given ``below``, a point the plane must lie under)."""
@@ -92,7 +97,7 @@ def ransac_plane(points, normal_hint, threshold, rng, iterations=300, max_tilt_d
     cos_max = np.cos(np.radians(max_tilt_deg))
     for _ in range(iterations):
         sample = points[rng.choice(len(points), 3, replace=False)]
-        n = np.cross(sample[1] - sample[0], sample[2] - sample[0])
+        n = _cross(sample[1] - sample[0], sample[2] - sample[0])
         norm = np.linalg.norm(n)
         if norm < 1e-12:
             continue
