@@ -33,7 +33,8 @@ def _scene(tmp_path, second_at_m: float, confidences=(0.9, 0.4), cross=True):
                       {"model": 2, "images_registered": 1, "geolocated": False}],
            "cross_model_pairs": [{"models": [0, 1], "images": ["a4.jpg", "b0.jpg"], "inliers": 400},
                                  {"models": [0, 1], "images": ["a0.jpg", "b2.jpg"], "inliers": 20}] if cross else [],
-           "ground_posed": [{"image": "b1.jpg", "model": 1, "inliers": 40}]}
+           "ground_posed": [{"image": "b1.jpg", "model": 1, "inliers": 40},
+                            {"image": "a2.jpg", "model": 0, "inliers": 60, "top_down": True}]}
     write_json(tmp_path / "sfm.json", sfm)
     runs = []
     for k, (names, xy, conf) in enumerate((
@@ -65,6 +66,7 @@ def test_agreeing_models_confirm_each_other(tmp_path):
     report, cameras, out = _scene(tmp_path, second_at_m=0.0)
     assert list(cameras.columns) == ["image", "lat", "lon", "alt", "model", "posed_by", "verdict", "confidence"]
     assert list(cameras.loc[cameras.posed_by == "ground", "image"]) == ["b1.jpg"]  # sfm.json's ground_posed
+    assert list(cameras.loc[cameras.posed_by == "top_down", "image"]) == ["a2.jpg"]  # ... on top-down views
     assert len(cameras) == 8 and set(cameras.model) == {0, 1}
     (check,) = report["agreement"]["checks"]
     assert check["agree"] and check["median_distance_m"] == pytest.approx(5.0, abs=0.01)
@@ -74,7 +76,7 @@ def test_agreeing_models_confirm_each_other(tmp_path):
     assert set(cameras.verdict) == {"placed"}
     cov = report["coverage"]
     assert (cov["cameras_written"], cov["cameras_placed"], cov["fraction_written"]) == (8, 8, 0.8)
-    assert cov["cameras_posed_on_ground"] == 1
+    assert cov["cameras_posed_on_ground"] == 2 and cov["cameras_posed_on_top_down_views"] == 1
     assert read_json(out / "models.json")["verdict"] == "placed"
     features = json.loads((out / "cameras.geojson").read_text())["features"]
     b0 = next(f for f in features if f["properties"]["image"] == "b0.jpg")

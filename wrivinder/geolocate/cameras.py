@@ -38,7 +38,8 @@ log = logging.getLogger(__name__)
 
 POSE_COLUMNS = ("height_above_ground_m", "heading_deg", "pitch_deg", "roll_deg")
 # what a merged camera table carries beside image,lat,lon,alt and the pose (geolocate/merge.py);
-# posed_by: "mapper" (COLMAP registered the photo) or "ground" (posed after it, sfm/ground_resection.py)
+# posed_by: "mapper" (COLMAP registered the photo), "ground" (posed after it, sfm/ground_resection.py)
+# or "top_down" (posed on top-down views of its neighbours' ground, sfm/top_down.py)
 PER_CAMERA_COLUMNS = ("model", "posed_by", "verdict", "confidence")
 
 

@@ -82,6 +82,14 @@ def judge_models(own: dict[int, float], links: dict[tuple, list[float]], setting
     return {"confidence": final, "checks": checks}
 
 
+def posed_by(sfm: SfmJson, name: str) -> str:
+    """How SfM posed the photo: ``mapper``; ``ground`` after it, on its neighbours' ground; or
+    ``top_down`` on top-down views of that ground, the least checked (sfm/top_down.py)."""
+    if name in sfm.top_down_posed:
+        return "top_down"
+    return "ground" if name in sfm.ground_posed else "mapper"
+
+
 def _read_model(geolocate_json, cameras_csv) -> tuple[GeolocateJson, pd.DataFrame]:
     return GeolocateJson.read(geolocate_json), load_predictions(cameras_csv)
 
@@ -102,7 +110,7 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
                                                    settings.link_min_inliers), settings)
     verdict = {k: "placed" if judged["confidence"][k] >= settings.min_confidence else "ambiguous" for k in indices}
 
-    rows = [table.assign(model=k, posed_by=table.image.isin(sfm.ground_posed).map({True: "ground", False: "mapper"}),
+    rows = [table.assign(model=k, posed_by=table.image.map(lambda name: posed_by(sfm, name)),
                          verdict=verdict[k], confidence=round(judged["confidence"][k], 4))
             for k, table in cameras.items()]
     # a photo in several models: the position from the most trusted of them (the larger on a tie)
@@ -123,7 +131,8 @@ def merge_models(sfm_json, geolocate_jsons, camera_csvs, cameras_out, geojson_ou
         "primary_model": primary,
         "coverage": {"images_given": given, "cameras_written": int(len(merged)),
                      "cameras_placed": placed, "fraction_written": len(merged) / given if given else 0.0,
-                     "cameras_posed_on_ground": int((merged.posed_by == "ground").sum()),
+                     "cameras_posed_on_ground": int(merged.posed_by.isin(["ground", "top_down"]).sum()),
+                     "cameras_posed_on_top_down_views": int((merged.posed_by == "top_down").sum()),
                      "fraction_placed": placed / given if given else 0.0,
                      "models_found": sfm.models_found, "min_model_images": sfm.min_model_images},
         "models": per_model,
