@@ -20,9 +20,9 @@ registered photos taken out of the model 0.6-8.7 m off, and their pairs refused 
 (benchmarks/README.md, sessions 22-23). So a match is not used where an SfM point the neighbour
 sees near it stands off the plane it is cast on, and a photo with no verified pair uses only
 neighbours whose views draw mostly ground. On R1 that leaves 2 of 11 such poses, but one of
-them can still be 4.5 m off (the truth itself is 0.5 m off), and V2's SfM still poses its five. The photo joins its
-model as a leaf, as in ``ground_resection``, with its pose and no observations; cameras_gps.csv
-marks it ``top_down``.
+them can still be 4.5 m off (the truth itself is 0.5 m off); V2's SfM still poses its five.
+The photo joins its model as a leaf, as in ``ground_resection``, with its pose and no
+observations; cameras_gps.csv marks it ``top_down``.
 """
 
 from concurrent.futures import ThreadPoolExecutor
@@ -367,7 +367,6 @@ class _ModelViews:
                 self._views[name] = Neighbour(image_id, name, found, view, camera,
                                               *self._off_ground(image_id, camera, found, grid))
         return self._views[name]
-
 
     def _off_ground(self, image_id: int, camera, frame: GroundFrame, grid: ViewGrid) -> tuple[cKDTree | None, float]:
         """The pixels of the photo's SfM points that stand off its frame's ground
