@@ -9,13 +9,18 @@ import os
 import platform
 import resource
 import subprocess
+import tempfile
+import time
 from pathlib import Path
 
+import cv2
+import numpy as np
 import pycolmap
 
 from wrivinder.config import WorkflowSettings, read_config, workflow_settings
 from wrivinder.handoff.run_files import RunFiles
 from wrivinder.registry import SceneRegistry
+from wrivinder.sfm.features import extraction_options
 
 REPO = Path(__file__).resolve().parents[1]
 RECORDS = REPO / "benchmarks" / "results"  # the measured figures, one JSON line per record
@@ -70,6 +75,27 @@ def cpu_use(since: tuple[float, int, int]) -> dict:
     cpu, steal, total = cpu_clock()
     return {"cpu_seconds": round(cpu - since[0], 1),
             "steal_fraction": round((steal - since[1]) / max(total - since[2], 1), 3)}
+
+
+def speed_reference(threads: int = 2, photos: int = 4) -> float:
+    """Seconds the SfM stage's SIFT (affine, 8,192 features, ``threads``) takes on ``photos``
+    fixed textured 960 x 720 images, now: a yardstick for this machine's speed that day. The same
+    V2 features took 57 s on one day and 99 s on another with the same code (benchmarks/README.md,
+    session 23); a run's seconds divided by this compare across days."""
+    rng = np.random.default_rng(0)
+    with tempfile.TemporaryDirectory(prefix="speed-reference-") as work:
+        images = Path(work) / "images"
+        images.mkdir()
+        for k in range(photos):
+            coarse = cv2.resize(rng.random((90, 120)).astype(np.float32), (960, 720))
+            fine = cv2.GaussianBlur(rng.random((720, 960)).astype(np.float32), (0, 0), 1.5)
+            cv2.imwrite(str(images / f"{k}.png"), cv2.normalize(0.6 * coarse + 0.4 * fine, None, 0, 255,
+                                                                 cv2.NORM_MINMAX).astype(np.uint8))
+        options = extraction_options(1024, 8192, threads, True)
+        start = time.perf_counter()
+        pycolmap.extract_features(Path(work) / "database.db", images, extraction_options=options,
+                                  device=pycolmap.Device.cpu)
+        return round(time.perf_counter() - start, 2)
 
 
 def git_commit() -> str:

@@ -6,7 +6,8 @@ Plain defaults: SIFT as pycolmap ships it, exhaustive matching, the incremental 
 its default options. Ours: `wrivinder.sfm.reconstruct` with config.yaml's sfm settings.
 For each, every model the mapper kept: photos registered and World2Model p67 against the
 scene's ground truth, plus the seconds per step, the CPU seconds and the share of the machine's
-time its host stole (a shared VM's speed varies; see benchmarks.common.cpu_use). One record per
+time its host stole (a shared VM's speed varies; see benchmarks.common.cpu_use) and the
+machine's speed that day (benchmarks.common.speed_reference). One record per
 scene and side is appended to benchmarks/results/sfm_vs_defaults.jsonl with the machine.
 """
 
@@ -22,7 +23,7 @@ import numpy as np
 import pycolmap
 import yaml
 
-from benchmarks.common import append_record, cpu_clock, cpu_use, machine, scene_dir
+from benchmarks.common import append_record, cpu_clock, cpu_use, machine, scene_dir, speed_reference
 from benchmarks.common import settings as workflow_settings
 from wrivinder.ground_truth import scene_ground_truth
 from wrivinder.scene import check_images
@@ -97,6 +98,7 @@ def main():
         for side in ("ours", "defaults"):
             if args.only not in (None, side):
                 continue
+            reference = speed_reference(args.threads)
             clock = cpu_clock()
             with tempfile.TemporaryDirectory(prefix="sfm-vs-defaults-") as work:
                 if side == "ours":
@@ -117,7 +119,8 @@ def main():
                       "sfm_overrides": overrides if side == "ours" else {},
                       "images_given": images_given, "ground_truth": gt_source,
                       "largest_fraction": scored[0]["images"] / images_given if scored else 0.0,
-                      "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values()), **used}
+                      "models": scored, **pairs, "seconds": seconds, "seconds_total": sum(seconds.values()), **used,
+                      "speed_reference_s": reference}
             append_record("sfm_vs_defaults.jsonl", record)
             print(json.dumps(record), flush=True)
 
