@@ -22,6 +22,8 @@ properties:
       exhaustive_max_images: {type: integer, minimum: 2}
       pair_graph_min_images: {type: integer, minimum: 2}
       prepass_features: {type: integer, minimum: 64}
+      prepass_screen_features: {type: integer, minimum: 0}
+      prepass_screen_min_matches: {type: integer, minimum: 1}
       graph_sequential_overlap: {type: integer, minimum: 0}
       max_graph_rounds: {type: integer, minimum: 1}
       graph_max_partners: {type: integer, minimum: 2}

@@ -1,6 +1,7 @@
 """Pair matching on the tiny scene: the grown pair graph against all pairs."""
 
 import shutil
+from dataclasses import replace
 
 import cv2
 import numpy as np
@@ -9,6 +10,7 @@ import pycolmap
 from wrivinder.scene import check_images
 from wrivinder.sfm.features import extract
 from wrivinder.sfm.matching import (
+    cheap_pass,
     fewest_partners,
     largest_scale,
     match_scene,
@@ -56,15 +58,36 @@ def test_reduced_database_keeps_the_largest_features(tiny_scene, tmp_path):
     reduced.close()
 
 
-def test_grown_pairs_find_what_all_pairs_verify(tiny_scene, tmp_path):
-    """With photos of somewhere else beside the scene's, the grown graph matches far fewer
-    pairs than all of them yet keeps >= 90 % of the pairs that all-pairs matching verifies."""
+def _with_elsewhere(tiny_scene, tmp_path):
+    """The tiny scene's photos and 6 textured ones that no other photo sees."""
     images = tmp_path / "images"
     shutil.copytree(tiny_scene / "images", images)
     rng = np.random.default_rng(0)
-    for i in range(6):  # textured, but seen by no other photo
+    for i in range(6):
         noise = cv2.GaussianBlur(rng.integers(0, 255, (240, 320, 3), dtype=np.uint8), (5, 5), 2)
         cv2.imwrite(str(images / f"elsewhere_{i}.png"), noise)
+    return images
+
+
+def test_screened_cheap_pass_verifies_what_the_whole_pass_does(tiny_scene, tmp_path):
+    """The screen on fewer features drops pairs before the cheap pass, but none that the cheap
+    pass on every pair verifies."""
+    whole = SfmSettings(threads=1, prepass_features=256, prepass_screen_features=0)
+    names, features = _features(_with_elsewhere(tiny_scene, tmp_path), tmp_path, whole)
+    found = {}
+    for label, settings in (("whole", whole), ("screened", replace(whole, prepass_screen_features=128))):
+        (tmp_path / label).mkdir()
+        found[label] = cheap_pass(features, names, tmp_path / label, settings)
+    assert found["whole"][1] == 153 and len(found["whole"][0]) >= 20
+    assert found["screened"][1] < 153
+    assert found["screened"][0] == found["whole"][0]
+    assert sorted(p.name for p in (tmp_path / "screened").iterdir()) == ["prepass_pairs.txt"]  # no database left
+
+
+def test_grown_pairs_find_what_all_pairs_verify(tiny_scene, tmp_path):
+    """With photos of somewhere else beside the scene's, the grown graph matches far fewer
+    pairs than all of them yet keeps >= 90 % of the pairs that all-pairs matching verifies."""
+    images = _with_elsewhere(tiny_scene, tmp_path)
     settings = SfmSettings(threads=1, pair_graph_min_images=5, prepass_features=256)
     names, features = _features(images, tmp_path, settings)
     verified = {}

@@ -5,7 +5,10 @@ Up to ``pair_graph_min_images`` photos every pair is matched. Above that, and up
 a walk, not ours) 805 of 11,175 pairs verify, and matching them all takes 80 % of SfM. So
 the pairs are grown instead: a cheap exhaustive pass on each photo's ``prepass_features``
 largest-scale keypoints (in a copy of the database) and the next few photos in capture
-order seed the graph; the pairs verified so far propose their two-hop neighbours (two
+order seed the graph. That pass first screens every pair on each photo's
+``prepass_screen_features`` largest-scale features, an exact search 3x cheaper per pair, and
+matches only the pairs with ``prepass_screen_min_matches`` mutual matches there (preemptive
+matching, as in Wu's VisualSFM). The pairs verified so far propose their two-hop neighbours (two
 photos that both see a third often see each other), which are matched next, until no new
 pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all-pairs
 matching verifies, every photo with any verified pair among them (benchmarks/README.md).
@@ -47,7 +50,7 @@ class MatchReport:
     pairs: int  # pairs matched with every feature
     method: str
     rounds: int = 1  # graph growth rounds (1 for a fixed pair list)
-    prepass_pairs: int = 0  # pairs matched on the reduced features only
+    prepass_pairs: int = 0  # pairs matched on the reduced features only (those the screen kept)
     prepass_verified: int = 0
 
 
@@ -159,16 +162,63 @@ def write_reduced_database(database, reduced, n_features: int) -> None:
         db.close()
 
 
+def screen_matches(database, work: Path, settings: SfmSettings) -> dict[tuple[str, str], int]:
+    """Mutual ratio-test matches of each pair (sorted names; those with any) on each photo's
+    ``prepass_screen_features`` largest-scale features, matched exhaustively and not verified.
+    COLMAP's descriptor index searches exactly below 512 descriptors a photo and builds an
+    inverted file (k-means) from 512 on, so 511 features cost 14 s on V2 against 20 s for 512
+    and 46 s for 1,024 (benchmarks/README.md, session 24)."""
+    screen = work / "screen.db"
+    write_reduced_database(database, screen, settings.prepass_screen_features)
+    matching = _matching(settings.threads)
+    matching.skip_geometric_verification = True
+    every_match = _verification(settings.seed)
+    every_match.min_num_inliers = 1  # COLMAP writes a pair's matches only from this many
+    pycolmap.match_exhaustive(screen, matching_options=matching, verification_options=every_match,
+                              device=pycolmap.Device.cpu)
+    counts = named_pair_values(screen, pycolmap.Database.read_num_matches)
+    screen.unlink()
+    return {((a, b) if a < b else (b, a)): int(n) for a, b, n in counts}
+
+
+def screened_pairs(database, work: Path, settings: SfmSettings) -> list[tuple[str, str]]:
+    """The pairs with at least ``prepass_screen_min_matches`` ``screen_matches``, the pairs worth
+    the cheap pass: on V2 3,789 of 11,175, holding all 332 that the cheap pass on every pair
+    verifies; on our 160-photo walk 9,695 of 12,720, all 1,192 (benchmarks/README.md, session 24)."""
+    return sorted(pair for pair, n in screen_matches(database, work, settings).items()
+                  if n >= settings.prepass_screen_min_matches)
+
+
+def screens(settings: SfmSettings) -> bool:
+    """Whether the cheap pass is screened: only where the screen's features are fewer."""
+    return 0 < settings.prepass_screen_features < settings.prepass_features
+
+
+def cheap_pass(database, names, work: Path, settings: SfmSettings) -> tuple[set, int]:
+    """(name pairs verified, pairs matched) on each photo's ``prepass_features`` largest-scale
+    features: every pair, or those ``screened_pairs`` keeps."""
+    reduced = work / "prepass.db"
+    write_reduced_database(database, reduced, settings.prepass_features)
+    if screens(settings):  # the screen's features are the largest of these: a sixth of V2's to copy
+        pairs = screened_pairs(reduced, work, settings)
+        if pairs:
+            match_listed(reduced, pairs, work / "prepass_pairs.txt", settings.threads, settings.seed)
+        matched = len(pairs)
+    else:
+        match_all(reduced, settings.threads, settings.seed)
+        matched = len(exhaustive_pairs(names))
+    verified = verified_pairs(reduced)
+    reduced.unlink()
+    return verified, matched
+
+
 def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchReport:
     """Seed with the reduced-feature pass (and capture-order neighbours), then match the
     two-hop neighbours of the verified pairs until none is new."""
-    reduced = work / "prepass.db"
-    write_reduced_database(database, reduced, settings.prepass_features)
-    match_all(reduced, settings.threads, settings.seed)
-    seed = verified_pairs(reduced)
+    seed, prepass_pairs = cheap_pass(database, names, work, settings)
     prepass_verified = len(seed)
-    reduced.unlink()
     method = f"prepass{settings.prepass_features}"
+    method += f"_screen{settings.prepass_screen_features}" if screens(settings) else ""
     if names_look_sequential(names) and settings.graph_sequential_overlap:
         seed |= set(unique_pairs(sequential_pairs(names, settings.graph_sequential_overlap)))
         method += f"+sequential{settings.graph_sequential_overlap}"
@@ -181,7 +231,7 @@ def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchRepor
         new = two_hop_pairs([(a, b, len(m)) for a, b, m in verified], settings.graph_max_partners) - matched
         if settings.graph_keypoint_chains:
             new = keypoint_chained(new, verified, settings.graph_chain_free_below)
-    return MatchReport(len(matched), method + "+two_hop", rounds, len(exhaustive_pairs(names)), prepass_verified)
+    return MatchReport(len(matched), method + "+two_hop", rounds, prepass_pairs, prepass_verified)
 
 
 def retrieved_pairs(names, database, settings: SfmSettings, rng) -> tuple[list, str]:

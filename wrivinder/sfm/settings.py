@@ -19,6 +19,12 @@ class SfmSettings:
     # pass instead of all matched (sfm/matching.py): on V2 matching 499 -> 208 s, 127 -> 126 photos.
     pair_graph_min_images: int = 100
     prepass_features: int = 1024
+    # ... screened first on this many features (0: not screened); a pair goes on with this many
+    # mutual matches there: on V2 the cheap pass 46 -> 14 + 16 s, every pair it verifies kept; on
+    # our 100- and 160-photo scenes 3-6 s more, as most of their pairs pass (benchmarks/README.md,
+    # session 24).
+    prepass_screen_features: int = 511
+    prepass_screen_min_matches: int = 2
     graph_sequential_overlap: int = 4
     max_graph_rounds: int = 20
     # A photo proposes two-hop pairs among only this many of its verified partners, those with
