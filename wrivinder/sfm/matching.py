@@ -62,8 +62,12 @@ def _verification(seed: int) -> pycolmap.TwoViewGeometryOptions:
 
 
 def _matching(threads: int) -> pycolmap.FeatureMatchingOptions:
+    """COLMAP's matching on ``threads`` cores, with one thread more: its threads wait while one
+    of them builds a photo's descriptor index or reads the database, and 2 threads kept 1.8 of
+    2 cores busy. 3 on 2 cores matched 444 pairs of V2 in 20.4-21.0 s against 22.6-22.9 s, for
+    the same CPU seconds and the same verified pairs (benchmarks/README.md, session 24)."""
     matching = pycolmap.FeatureMatchingOptions()
-    matching.num_threads = threads
+    matching.num_threads = threads + 1
     return matching
 
 
