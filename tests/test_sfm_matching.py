@@ -69,18 +69,23 @@ def _with_elsewhere(tiny_scene, tmp_path):
     return images
 
 
-def test_screened_cheap_pass_verifies_what_the_whole_pass_does(tiny_scene, tmp_path):
+def test_screened_cheap_pass_keeps_the_pairs_the_whole_pass_verifies(tiny_scene, tmp_path):
     """The screen on fewer features drops pairs before the cheap pass, but none that the cheap
-    pass on every pair verifies."""
+    pass on every pair verifies; pairs matched in full anyway are not matched cheaply too."""
     whole = SfmSettings(threads=1, prepass_features=256, prepass_screen_features=0)
     names, features = _features(_with_elsewhere(tiny_scene, tmp_path), tmp_path, whole)
-    found = {}
-    for label, settings in (("whole", whole), ("screened", replace(whole, prepass_screen_features=128))):
+    for label in ("whole", "screened"):
         (tmp_path / label).mkdir()
-        found[label] = cheap_pass(features, names, tmp_path / label, settings)
-    assert found["whole"][1] == 153 and len(found["whole"][0]) >= 20
-    assert found["screened"][1] < 153
-    assert found["screened"][0] == found["whole"][0]
+    verified, matched = cheap_pass(features, names, tmp_path / "whole", whole)
+    assert matched == 153 and len(verified) >= 20
+    anyway = set(sorted(verified)[:5])  # as the capture-order pairs are
+    screened, screened_matched = cheap_pass(features, names, tmp_path / "screened",
+                                            replace(whole, prepass_screen_features=128), anyway)
+    listed = {tuple(line.split()) for line in (tmp_path / "screened" / "prepass_pairs.txt").read_text().splitlines()}
+    assert screened_matched == len(listed) < 153 - 5 and not listed & anyway
+    assert verified - anyway <= listed  # on the tiny scene these have 7+ screen matches, 2 needed
+    # a pair at COLMAP's 15 inliers may pass in one run and fail in another
+    assert screened <= listed and len(screened ^ (verified - anyway)) <= 2
     assert sorted(p.name for p in (tmp_path / "screened").iterdir()) == ["prepass_pairs.txt"]  # no database left
 
 

@@ -8,10 +8,11 @@ largest-scale keypoints (in a copy of the database) and the next few photos in c
 order seed the graph. That pass first screens every pair on each photo's
 ``prepass_screen_features`` largest-scale features, an exact search 3x cheaper per pair, and
 matches only the pairs with ``prepass_screen_min_matches`` mutual matches there (preemptive
-matching, as in Wu's VisualSFM). The pairs verified so far propose their two-hop neighbours (two
-photos that both see a third often see each other), which are matched next, until no new
-pair is proposed. On V2 that matches 3,320 pairs and keeps 98 % of the pairs all-pairs
-matching verifies, every photo with any verified pair among them (benchmarks/README.md).
+matching, as in Wu's VisualSFM), less the capture-order pairs, which are matched with every
+feature anyway. The pairs verified so far propose their two-hop neighbours (two photos that both
+see a third often see each other), which are matched next, until no new pair is proposed. On
+V2 that matches 3,320 pairs and keeps 98 % of the pairs all-pairs matching verifies, every
+photo with any verified pair among them (benchmarks/README.md).
 A photo proposes pairs among only its ``graph_max_partners`` strongest partners: on our
 dense 160-photo walk, where a photo has dozens, proposing among all of them matched 6,625
 pairs for 1,960 verified; 12 partners match 2,132 and keep every photo. A two-hop pair is
@@ -50,7 +51,7 @@ class MatchReport:
     pairs: int  # pairs matched with every feature
     method: str
     rounds: int = 1  # graph growth rounds (1 for a fixed pair list)
-    prepass_pairs: int = 0  # pairs matched on the reduced features only (those the screen kept)
+    prepass_pairs: int = 0  # pairs matched on the reduced features only (screened, not in capture order)
     prepass_verified: int = 0
 
 
@@ -198,13 +199,14 @@ def screens(settings: SfmSettings) -> bool:
     return 0 < settings.prepass_screen_features < settings.prepass_features
 
 
-def cheap_pass(database, names, work: Path, settings: SfmSettings) -> tuple[set, int]:
+def cheap_pass(database, names, work: Path, settings: SfmSettings, matched_anyway=frozenset()) -> tuple[set, int]:
     """(name pairs verified, pairs matched) on each photo's ``prepass_features`` largest-scale
-    features: every pair, or those ``screened_pairs`` keeps."""
+    features: every pair, or those ``screened_pairs`` keeps but ``matched_anyway`` (sorted name
+    pairs that the first round matches with every feature whatever this pass finds)."""
     reduced = work / "prepass.db"
     write_reduced_database(database, reduced, settings.prepass_features)
     if screens(settings):  # the screen's features are the largest of these: a sixth of V2's to copy
-        pairs = screened_pairs(reduced, work, settings)
+        pairs = [pair for pair in screened_pairs(reduced, work, settings) if pair not in matched_anyway]
         if pairs:
             match_listed(reduced, pairs, work / "prepass_pairs.txt", settings.threads, settings.seed)
         matched = len(pairs)
@@ -219,12 +221,15 @@ def cheap_pass(database, names, work: Path, settings: SfmSettings) -> tuple[set,
 def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchReport:
     """Seed with the reduced-feature pass (and capture-order neighbours), then match the
     two-hop neighbours of the verified pairs until none is new."""
-    seed, prepass_pairs = cheap_pass(database, names, work, settings)
+    in_order = set()
+    if names_look_sequential(names) and settings.graph_sequential_overlap:
+        in_order = set(unique_pairs(sequential_pairs(names, settings.graph_sequential_overlap)))
+    seed, prepass_pairs = cheap_pass(database, names, work, settings, in_order)
     prepass_verified = len(seed)
     method = f"prepass{settings.prepass_features}"
     method += f"_screen{settings.prepass_screen_features}" if screens(settings) else ""
-    if names_look_sequential(names) and settings.graph_sequential_overlap:
-        seed |= set(unique_pairs(sequential_pairs(names, settings.graph_sequential_overlap)))
+    if in_order:
+        seed |= in_order
         method += f"+sequential{settings.graph_sequential_overlap}"
     matched, new, rounds = set(), seed, 0
     while new and rounds < settings.max_graph_rounds:
