@@ -1,6 +1,8 @@
 """Top-down views of the ground: their geometry on a plane built in memory, their matching on a
 texture and its turned copy, and a photo of the tiny scene taken out of its model and posed back."""
 
+from types import SimpleNamespace
+
 import cv2
 import numpy as np
 import pycolmap
@@ -21,6 +23,7 @@ from wrivinder.sfm.top_down import (
     pitch_order,
     pitch_range,
     pose_on_top_down,
+    sharing_ground,
     view_matches,
     view_neighbours,
 )
@@ -121,6 +124,32 @@ def test_views_of_the_same_ground_match_at_their_turn_and_views_of_other_ground_
     assert np.median(np.linalg.norm(moved - b.xy[pairs[:, 1]], axis=1)) < 1.0
     other = ViewFeatures(_texture(600, 2), covered)
     assert len(view_matches(a, other)[0]) < MIN_VIEW_MATCHES
+
+
+def test_a_posed_views_neighbours_are_those_that_see_its_ground():
+    """A photo posed at the origin looking along y: a neighbour a step to its right sees its
+    ground, one 40 m ahead of it or one looking back from behind it does not; keypoints just
+    beyond the photo's ground count within the margin for the pose's error."""
+    height = 1.6
+    grid, up = ViewGrid.for_height(height), np.array([0, 0, 1.0])
+    level = GroundFrame.of_pitch(-20.0, height).cam_from_local
+    frame = GroundFrame.of_pose(level, np.array([0, 0, height]), up, height)
+    covered = draw_view(np.zeros((480, 640), np.uint8), CAMERA, frame, grid)[1]
+    rng = np.random.default_rng(0)
+    keypoints = SimpleNamespace(xy=rng.uniform([0, 0], [len(grid.xs), len(grid.ys)], (400, 2)))
+
+    def neighbour(centre, turn_deg=0.0):
+        turn = Rotation.from_euler("z", turn_deg, degrees=True).as_matrix()
+        posed = GroundFrame.of_pose(level @ turn.T, np.array(centre, float), up, height)
+        return Neighbour(1, f"{centre}", posed, keypoints, CAMERA, None, 0.0)
+
+    beside, far, back = neighbour([1.0, 0, height]), neighbour([0, 40.0, height]), neighbour([0, -2.0, height], 180)
+    assert sharing_ground([beside, far, back], frame, grid, covered) == [beside]
+    # keypoints a metre beyond the ground the photo covers: within the margin
+    edge = grid.ys[0] + 1.0  # a metre farther than the view reaches
+    just_beyond = SimpleNamespace(xy=np.c_[np.linspace(200, 700, 30), np.full(30, (grid.ys[0] - edge) / grid.pixel)])
+    beyond = Neighbour(2, "beyond", frame, just_beyond, CAMERA, None, 0.0)
+    assert sharing_ground([beyond], frame, grid, covered) == [beyond]
 
 
 def test_the_pitches_tried_span_the_models_photos():

@@ -11,7 +11,8 @@ the ground that the model's photos are held at, since its own tilt is not known.
 the views that one turn and shift in the plane holds are the neighbour's ground points seen in
 the left-out photo, and an absolute pose from them (``ground_resection.pose_from_ground``) poses
 it. The photo's view is then drawn again from the pose found, matched and posed again, so that
-its last pose rests on views drawn from its own tilt and height.
+its last pose rests on views drawn from its own tilt and height; those views are matched only
+with the neighbours that see the ground they draw (on V2 2-6 of 10-15: the same poses, 49 -> 42 s).
 
 A pose must also hold the epipolar geometry of the photo's verified pairs with the model, as
 ``ground_resection`` asks; where it has none, the view's matches are all it rests on. That is
@@ -70,6 +71,9 @@ MAX_HEIGHT_ERROR = 0.25
 # the right height), the sign that its ground and the photo's pose agree.
 REDRAWS = 2
 MAX_SCALE_ERROR = 0.05
+# The views drawn from a pose are matched only with the neighbours that see their ground, within
+# this many camera heights of it (1.6 m at eye level) for the pose's error.
+SHARED_MARGIN_HEIGHTS = 1.0
 # A match counts only where the model does not say the neighbour's pixel is off its ground: no
 # SfM point the neighbour sees within OFF_GROUND_PX of it stands more than OFF_GROUND_HEIGHTS
 # camera heights (16 cm at eye level) above or below the plane it is cast on: a roof or a tree
@@ -271,10 +275,32 @@ def pitch_order(pitches, frames: list[GroundFrame]) -> list[float]:
     return sorted(pitches, key=lambda pitch: (-near(pitch), abs(pitch - np.median(pitches))))
 
 
-def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours, min_inliers, scale_checked, pool):
+def sharing_ground(neighbours: list[Neighbour], frame: GroundFrame, grid: ViewGrid, covered) -> list[Neighbour]:
+    """The neighbours with enough view keypoints on the ground that the photo's view drawn in
+    ``frame`` (a pose's: placed in the model) covers, grown by ``SHARED_MARGIN_HEIGHTS`` for the
+    pose's error: a neighbour that sees other ground cannot match it."""
+    margin = int(np.ceil(SHARED_MARGIN_HEIGHTS * frame.height / grid.pixel))
+    padded = cv2.copyMakeBorder(covered.astype(np.uint8), margin, margin, margin, margin, cv2.BORDER_CONSTANT, value=0)
+    near = cv2.dilate(padded, np.ones((2 * margin + 1, 2 * margin + 1), np.uint8)) > 0
+
+    def shares(neighbour: Neighbour) -> bool:
+        world = neighbour.frame.world(grid.ground_xy(neighbour.features.xy)) - frame.foot
+        cols = np.round((world @ frame.right - grid.xs[0]) / grid.pixel).astype(np.int64) + margin
+        rows = np.round((grid.ys[0] - world @ frame.ahead) / grid.pixel).astype(np.int64) + margin
+        inside = (cols >= 0) & (cols < near.shape[1]) & (rows >= 0) & (rows < near.shape[0])
+        return int(near[rows[inside], cols[inside]].sum()) >= MIN_VIEW_MATCHES
+    return [neighbour for neighbour in neighbours if shares(neighbour)]
+
+
+def _pose_on_views(photo, camera, frame: GroundFrame, grid: ViewGrid, neighbours, min_inliers, scale_checked, pool,
+                   posed=False):
     """The pose (and its correspondences) from the photo's view drawn in ``frame`` matched
-    with the neighbours' views; None when too few hold."""
-    features = ViewFeatures(*draw_view(photo, camera, frame, grid))
+    with the neighbours' views; None when too few hold. ``posed``: ``frame`` is a pose's, so
+    only the neighbours ``sharing_ground`` with it are matched."""
+    view, covered = draw_view(photo, camera, frame, grid)
+    features = ViewFeatures(view, covered)
+    if posed:
+        neighbours = sharing_ground(neighbours, frame, grid, covered)
     pixels, points, used = [], [], []
     matched = pool.map(lambda neighbour: view_matches(features, neighbour.features), neighbours)
     for neighbour, (pairs, scale) in zip(neighbours, matched):
@@ -313,7 +339,8 @@ def pose_from_views(photo, camera, neighbours: list[Neighbour], grid: ViewGrid, 
             centre = pose.inverse().translation
             frame = GroundFrame.of_pose(pose.rotation.matrix(), centre, ground.normal,
                                         float(ground.normal @ (centre - ground.foot)))
-            found = _pose_on_views(photo, camera, frame, grid, neighbours, min_inliers, redraw == REDRAWS - 1, pool)
+            found = _pose_on_views(photo, camera, frame, grid, neighbours, min_inliers, redraw == REDRAWS - 1, pool,
+                                   posed=True)
         if found is not None:
             return found
     return None
