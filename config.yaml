@@ -20,8 +20,8 @@ sfm:
   exhaustive_max_images: 160   # above this, VLAD retrieval (+ sequential) pairs
   pair_graph_min_images: 100   # from here to exhaustive_max_images: pairs grown from a cheap pass (sfm/matching.py)
   prepass_features: 1024       # ... on each photo's largest-scale features, plus capture-order neighbours
-  prepass_screen_features: 511 # ... only the pairs with 2+ matches among the 511 largest (exact search, 3x cheaper)
-  prepass_screen_min_matches: 2
+  prepass_screen_features: 511 # ... only the pairs with 3+ matches among the 511 largest (exact search, 3x cheaper)
+  prepass_screen_min_matches: 3
   graph_sequential_overlap: 4
   max_graph_rounds: 20         # ... then two-hop neighbours of verified pairs, until none is new
   graph_max_partners: 12       # ... among each photo's 12 strongest partners (a dense walk has dozens)

@@ -83,7 +83,7 @@ def test_screened_cheap_pass_keeps_the_pairs_the_whole_pass_verifies(tiny_scene,
                                             replace(whole, prepass_screen_features=128), anyway)
     listed = {tuple(line.split()) for line in (tmp_path / "screened" / "prepass_pairs.txt").read_text().splitlines()}
     assert screened_matched == len(listed) < 153 - 5 and not listed & anyway
-    assert verified - anyway <= listed  # on the tiny scene these have 7+ screen matches, 2 needed
+    assert verified - anyway <= listed  # on the tiny scene these have 7+ screen matches, 3 needed
     # a pair at COLMAP's 15 inliers may pass in one run and fail in another
     assert screened <= listed and len(screened ^ (verified - anyway)) <= 2
     assert sorted(p.name for p in (tmp_path / "screened").iterdir()) == ["prepass_pairs.txt"]  # no database left

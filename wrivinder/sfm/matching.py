@@ -188,8 +188,9 @@ def screen_matches(database, work: Path, settings: SfmSettings) -> dict[tuple[st
 
 def screened_pairs(database, work: Path, settings: SfmSettings) -> list[tuple[str, str]]:
     """The pairs with at least ``prepass_screen_min_matches`` ``screen_matches``, the pairs worth
-    the cheap pass: on V2 3,789 of 11,175, holding all 332 that the cheap pass on every pair
-    verifies; on our 160-photo walk 9,695 of 12,720, all 1,192 (benchmarks/README.md, session 24)."""
+    the cheap pass: at 3 matches, on V2 2,236 of 11,175, holding all 332 that the cheap pass on
+    every pair verifies; on our 160-photo walk 8,220 of 12,720, all 1,192; on our 100-photo
+    synth_density_03 3,812 of 3,814 (benchmarks/README.md, sessions 24 and 26)."""
     return sorted(pair for pair, n in screen_matches(database, work, settings).items()
                   if n >= settings.prepass_screen_min_matches)
 

@@ -22,9 +22,10 @@ class SfmSettings:
     # ... screened first on this many features (0: not screened); a pair goes on with this many
     # mutual matches there: on V2 the cheap pass 46 -> 14 + 16 s, every pair it verifies kept; on
     # our 100- and 160-photo scenes 3-6 s more, as most of their pairs pass (benchmarks/README.md,
-    # session 24).
+    # session 24). 3 rather than 2: V2's SfM 9 s faster, the same 1,768 grown pairs; on
+    # synth_density_03 the same graph (session 26).
     prepass_screen_features: int = 511
-    prepass_screen_min_matches: int = 2
+    prepass_screen_min_matches: int = 3
     graph_sequential_overlap: int = 4
     max_graph_rounds: int = 20
     # A photo proposes two-hop pairs among only this many of its verified partners, those with
