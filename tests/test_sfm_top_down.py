@@ -73,6 +73,10 @@ def test_a_pixels_ray_meets_the_ground_where_the_frame_draws_it():
     grid = ViewGrid.for_height(1.6)  # 1-13 m ahead, 9.6 m either side
     assert grid.holds(np.r_[ground, [[0.0, 14.0], [10.0, 4.0], [np.nan, np.nan]]]).tolist() == [
         True, True, True, False, False, False]
+    assert grid.ground_xy(grid.view_xy(ground)) == pytest.approx(ground)  # view pixels and back
+    assert grid.view_xy([[grid.xs[0], grid.ys[0]]])[0] == pytest.approx([0.0, 0.0])
+    turned = GroundFrame.of_pose(frame.cam_from_local, np.array([2.0, -1.0, 1.6]), np.array([0, 0, 1.0]), 1.6)
+    assert turned.local(turned.world(ground) + [0, 0, 0.3]) == pytest.approx(ground)  # height dropped
 
 
 def test_a_neighbours_ground_is_refused_where_its_photo_sees_a_point_off_the_ground():

@@ -116,6 +116,11 @@ class ViewGrid:
         view_xy = np.asarray(view_xy, np.float64).reshape(-1, 2)
         return np.c_[self.xs[0] + view_xy[:, 0] * self.pixel, self.ys[0] - view_xy[:, 1] * self.pixel]
 
+    def view_xy(self, ground_xy) -> np.ndarray:
+        """(K, 2) view pixels (x right, y down) of ground x, y: ``ground_xy``'s inverse."""
+        ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
+        return np.c_[(ground_xy[:, 0] - self.xs[0]) / self.pixel, (self.ys[0] - ground_xy[:, 1]) / self.pixel]
+
 
 @dataclass(frozen=True)
 class GroundFrame:
@@ -175,6 +180,11 @@ class GroundFrame:
     def world(self, ground_xy) -> np.ndarray:
         ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
         return self.foot + ground_xy[:, :1] * self.right + ground_xy[:, 1:2] * self.ahead
+
+    def local(self, world) -> np.ndarray:
+        """(K, 2) ground x, y in this frame of model points (their height dropped): ``world``'s inverse."""
+        offset = np.asarray(world, np.float64).reshape(-1, 3) - self.foot
+        return np.c_[offset @ self.right, offset @ self.ahead]
 
 
 def draw_view(photo: np.ndarray, camera: pycolmap.Camera, frame: GroundFrame, grid: ViewGrid):
@@ -284,9 +294,8 @@ def sharing_ground(neighbours: list[Neighbour], frame: GroundFrame, grid: ViewGr
     near = cv2.dilate(padded, np.ones((2 * margin + 1, 2 * margin + 1), np.uint8)) > 0
 
     def shares(neighbour: Neighbour) -> bool:
-        world = neighbour.frame.world(grid.ground_xy(neighbour.features.xy)) - frame.foot
-        cols = np.round((world @ frame.right - grid.xs[0]) / grid.pixel).astype(np.int64) + margin
-        rows = np.round((grid.ys[0] - world @ frame.ahead) / grid.pixel).astype(np.int64) + margin
+        ground = frame.local(neighbour.frame.world(grid.ground_xy(neighbour.features.xy)))
+        cols, rows = (np.round(grid.view_xy(ground)).astype(np.int64) + margin).T
         inside = (cols >= 0) & (cols < near.shape[1]) & (rows >= 0) & (rows < near.shape[0])
         return int(near[rows[inside], cols[inside]].sum()) >= MIN_VIEW_MATCHES
     return [neighbour for neighbour in neighbours if shares(neighbour)]
