@@ -38,6 +38,7 @@ sfm:
   two_view_tracks_dropped_from_images: 100 # ... but not from 100 photos on where every matched photo
   two_view_tracks_below_partners: 4        # ... has at least 4 verified partners
   ba_global_ignore_redundant_points: false # true: growing BA without redundant points, all once at the end
+  model_search_stops: true     # no new model once the photos left out hold no linked group of min_model_images
   ground_resection: true       # pose left-out photos as leaves on the ground their registered neighbours see
   ground_resection_rounds: 5   # ... a leaf can be the neighbour of a photo in the next round
   left_out_redetect: true      # the photos still left out: SIFT again, denser, matched and posed again

@@ -7,8 +7,9 @@ The pairs matched are the photos truly within --radius metres of each other (gro
 picks them, so that the figure is about features, not pair selection). For each variant:
 pairs verified (>= 15 inliers), how many are calibrated (essential matrix) or planar, and
 how many photos have no verified neighbour at all ("isolated": no mapper can register
-them). Keys: "sift" (pycolmap SiftExtractionOptions), "match" (FeatureMatchingOptions),
-"msift" (its SiftMatchingOptions). Records go to benchmarks/results/sfm_feature_variants.jsonl.
+them). Keys: "extraction" (pycolmap FeatureExtractionOptions, e.g. max_image_size), "sift"
+(its SiftExtractionOptions), "match" (FeatureMatchingOptions), "msift" (its SiftMatchingOptions).
+Records go to benchmarks/results/sfm_feature_variants.jsonl.
 """
 
 import argparse
@@ -71,6 +72,8 @@ def run_variant(images: Path, names, pairs, variant: dict, threads: int) -> dict
         extraction = pycolmap.FeatureExtractionOptions()
         extraction.num_threads = threads
         extraction.sift.max_num_features = 8192
+        for key, value in variant.get("extraction", {}).items():
+            setattr(extraction, key, value)
         for key, value in variant.get("sift", {}).items():
             setattr(extraction.sift, key, value)
         t = time.perf_counter()

@@ -40,6 +40,7 @@ properties:
       two_view_tracks_dropped_from_images: {type: integer, minimum: 0}
       two_view_tracks_below_partners: {type: integer, minimum: 0}
       ba_global_ignore_redundant_points: {type: boolean}
+      model_search_stops: {type: boolean}
       ground_resection: {type: boolean}
       ground_resection_rounds: {type: integer, minimum: 1}
       left_out_redetect: {type: boolean}

@@ -19,6 +19,7 @@ from .ground_resection import LeafPhoto, pose_left_out
 from .left_out_features import match_counts, redetect_left_out
 from .matching import MIN_VERIFIED_INLIERS, MatchReport, fewest_partners, match_scene, partner_counts, verified_pairs
 from .model import write_ground_posed
+from .model_search import ModelSearch
 from .settings import SfmSettings
 from .submodels import cross_model_pairs, model_image_names, models_to_geolocate, write_submodels
 from .top_down import pose_on_top_down
@@ -51,7 +52,26 @@ def incremental_options(settings: SfmSettings) -> pycolmap.IncrementalPipelineOp
 
 
 def _incremental_mapping(database, images_dir, out: Path, settings: SfmSettings) -> dict:
-    models = pycolmap.incremental_mapping(database, images_dir, out, incremental_options(settings))
+    """COLMAP's incremental pipeline, its search for more models stopped as ``model_search`` says
+    (``sfm.model_search_stops``); each model written to ``out/<id>``."""
+    options = incremental_options(settings)
+    options.image_path = str(images_dir)  # the points' colours are read from the photos
+    manager = pycolmap.ReconstructionManager()
+    db = pycolmap.Database.open(str(database))
+    try:
+        pipeline = pycolmap.IncrementalPipeline(options, db, manager)
+        if settings.model_search_stops:
+            names = [image.name for image in db.read_all_images()]
+            pipeline.add_callback(pycolmap.IncrementalPipelineCallback.INITIAL_IMAGE_PAIR_REG_CALLBACK,
+                                  ModelSearch(pipeline.options, manager, names, verified_pairs(database),
+                                              settings.min_model_images))
+        pipeline.run()
+    finally:
+        db.close()
+    models = {k: manager.get(k) for k in range(manager.size())}
+    for k, model in models.items():
+        (out / str(k)).mkdir()
+        model.write(out / str(k))
     if settings.ba_global_ignore_redundant_points:  # the points left out while growing are refined once, with all
         final = _final_adjustment(settings)
         for model in models.values():

@@ -64,6 +64,10 @@ class SfmSettings:
     # it moves synth_tiny's model enough to turn its right placement from placed to ambiguous
     # (benchmarks/README.md, session 16).
     ba_global_ignore_redundant_points: bool = False
+    # The mapper starts no further model once the photos outside those it kept hold no group of
+    # min_model_images linked by verified pairs (sfm/model_search.py): on V2 14 attempts of 3
+    # photos each, all discarded, are not made; the same models (benchmarks/README.md, session 27).
+    model_search_stops: bool = True
     # Photos the mapper left out, posed as leaves on the ground their registered neighbours see
     # (sfm/ground_resection.py): on V2 126 -> 139 of 150 photos, World2Model unchanged.
     ground_resection: bool = True
