@@ -3,12 +3,15 @@
 After the models it has grown, COLMAP starts new ones from the photos still left out until no
 initial pair remains, then relaxes its thresholds and starts more. Most of those models hold a
 few photos and are discarded as too small: on V2, 14 attempts of 3 photos after the 126-photo
-model, about 7 s of a 26-34 s mapping (benchmarks/README.md, session 27). A model worth
-geolocating on its own holds ``min_model_images`` photos that no other model holds, and such
-photos hold each other by verified pairs. So once the photos outside the models kept so far
-hold no such linked group, no further model is started (the attempt under way still ends as
-COLMAP ends it), and the photos left out go to the left-out passes (``ground_resection``).
-"""
+model, about 7 s of a 26-34 s mapping (benchmarks/README.md, session 27). A model is geolocated
+on its own from ``min_model_images`` photos, and what a new one adds are photos no model holds
+yet: the photos it re-registers from other models are placed already. Photos left out make up
+such a model where they hold each other by verified pairs, as the parts of a split walk do. So
+once the photos outside the models kept so far hold no linked group of ``min_model_images``, no
+further model is started (the attempt under way still ends as COLMAP ends it), and the photos
+left out go to the left-out passes (``ground_resection``). A new model could in principle
+gather more of them through photos it re-registers; on V2, V1 and a split walk of V2 the rule
+left every model COLMAP keeps as it was."""
 
 import numpy as np
 import pycolmap
