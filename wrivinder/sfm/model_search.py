@@ -23,9 +23,9 @@ def largest_linked_group(names, pairs) -> int:
     """The most photos of ``names`` that ``pairs`` (name pairs) link to each other through
     photos of ``names`` alone; 0 for no photo."""
     index = {name: k for k, name in enumerate(names)}
-    links = np.array([(index[a], index[b]) for a, b in pairs if a in index and b in index], np.int64).reshape(-1, 2)
     if not index:
         return 0
+    links = np.array([(index[a], index[b]) for a, b in pairs if a in index and b in index], np.int64).reshape(-1, 2)
     graph = coo_matrix((np.ones(len(links)), (links[:, 0], links[:, 1])), shape=(len(index), len(index)))
     return int(np.bincount(connected_components(graph, directed=False)[1]).max())
 
