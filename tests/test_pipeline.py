@@ -87,10 +87,10 @@ def test_tiny_scene_end_to_end(tmp_path):
     assert zenith_geo_error_m(results, tmp_path / "data/synthetic/synth_tiny") < 1.0  # 0.36 m measured
     # Catches a broken angle convention (mirror, swapped axes, 90/180 degrees), not sub-pixel
     # accuracy: the render is 53 px at 0.5 m, so a 1-px shift at its edge (13 m out) is 2.2
-    # degrees. Measured heading errors, each a rotation bias common to all 12 cameras: 0.69 in
-    # session 4, 2.3 with the rescored peaks, 1.06 and 5.42 in two runs at 85ac457 (session 28; the
-    # splat and matcher training are multi-threaded, so runs differ); pitch and roll 0.04-0.14.
-    # So the bound is 4 px at the edge.
+    # degrees. Measured heading errors: 0.69 in session 4; then a rotation bias common to all 12
+    # cameras, 2.3 with the rescored peaks, 1.06 and 5.42 in two runs at 85ac457 (session 28; the
+    # splat and template-matcher training are multi-threaded, so runs differ); pitch and roll
+    # 0.04-0.14. So the bound is 4 px at the edge.
     assert max(pose_errors_deg(results, tmp_path / "data/synthetic/synth_tiny")) < 8.6
     import pycolmap
     assert pycolmap.Reconstruction(str(results / "sparse_geo")).num_reg_images() == 12
