@@ -39,3 +39,25 @@ def test_world2model_p67_in_metres_and_nan_rule():
     assert result.inliers == len(names)
     few = dict(list(centres.items())[:20])  # 20 of 40 registered: below 67 %
     assert np.isnan(world2model(few, gt, images_given=40, max_error_m=1.0).p67_m)
+
+
+
+def test_one_photo_beyond_the_threshold_does_not_skew_the_fit():
+    """A walk round a 74 m block with one photo 6.3 m off, under World2Model's 5 m threshold: a
+    fit 1.2 % off in scale brings that photo within 5 m too, so it wins on inlier count alone
+    (pycolmap's robust estimate returned it: p67 2.45 m, as on V2). The least-squares refit of
+    the inliers must drop the photo and recover the walk."""
+    side = np.linspace(0, 74, 38)[:-1]
+    loop = np.r_[np.c_[side, 0 * side], np.c_[74 + 0 * side, side], np.c_[74 - side, 74 + 0 * side],
+                 np.c_[0 * side, 74 - side]]
+    rng = np.random.default_rng(0)
+    truth = np.c_[loop, rng.normal(0, 0.1, len(loop))] - 37
+    R, s = Rotation.random(random_state=0).as_matrix(), 0.128
+    model = truth @ R / s
+    measured = truth + rng.normal(0, 0.02, truth.shape)
+    measured[0] += [6.0, -2.0, 0.0]
+    sim, inliers = robust_similarity(model, measured, max_error=5.0)
+    assert sim.scale == pytest.approx(s, rel=1e-3)
+    assert not inliers[0] and inliers[1:].all()
+    residuals = np.linalg.norm(sim.apply(model) - measured, axis=1)
+    assert np.percentile(residuals, 67) < 0.05  # 0.02 m noise per axis

@@ -1,8 +1,8 @@
 """World2Model: how well SfM camera centres fit the true positions under a similarity.
 
-A robust similarity (pycolmap's LO-RANSAC over 3-point samples, refined by Umeyama least
-squares) maps SfM centres into a local metric frame around the ground truth; the score
-is the 67th percentile of the residuals in metres, NaN when fewer than 67 % of the photos
+A robust similarity (pycolmap's LO-RANSAC over 3-point samples, then Umeyama least squares
+on its inliers until they settle) maps SfM centres into a local metric frame around the
+ground truth; the score is the 67th percentile of the residuals in metres, NaN when fewer than 67 % of the photos
 registered (the paper's rule)."""
 
 from dataclasses import dataclass
@@ -14,6 +14,7 @@ import pycolmap
 from .geodesy import LocalFrame
 
 MIN_REGISTERED_FRACTION = 0.67
+MAX_REFITS = 10  # least-squares refits of the inliers; they settle in 2-3
 
 
 @dataclass
@@ -31,19 +32,36 @@ class Similarity:
 
 
 def robust_similarity(src, tgt, max_error: float, seed: int = 0) -> tuple[Similarity, np.ndarray]:
-    """tgt ~ s R src + t by LO-RANSAC; returns the similarity and the inlier mask."""
+    """tgt ~ s R src + t: LO-RANSAC finds the inliers, then a least-squares (Umeyama) fit to them
+    is repeated until they settle. pycolmap's robust estimate alone stops short of that fit when
+    most points are inliers: on V2's 126 cameras at a 5 m threshold it left a 2.9 % scale and 2.4 deg
+    heading error (p67 2.25 m, against 0.02 m for the inliers' own fit). Returns the similarity and
+    the inlier mask."""
     src, tgt = np.asarray(src, float), np.asarray(tgt, float)
     if len(src) < 3:
         raise ValueError(f"a similarity needs 3 or more correspondences, got {len(src)}")
     options = pycolmap.RANSACOptions()
     options.max_error = max_error
     options.random_seed = seed
-    sim = pycolmap.estimate_sim3d_robust(src, tgt, options)
-    if sim is None:
+    found = pycolmap.estimate_sim3d_robust(src, tgt, options)
+    if found is None:
         raise ValueError("no similarity fits the correspondences within the RANSAC threshold")
-    sim = Similarity.from_pycolmap(sim["tgt_from_src"] if isinstance(sim, dict) else sim)
-    inliers = np.linalg.norm(sim.apply(src) - tgt, axis=1) <= max_error
+    sim = Similarity.from_pycolmap(found["tgt_from_src"] if isinstance(found, dict) else found)
+    inliers = _within(sim, src, tgt, max_error)
+    for _ in range(MAX_REFITS):
+        refit = pycolmap.estimate_sim3d(src[inliers], tgt[inliers]) if inliers.sum() >= 3 else None
+        if refit is None:
+            break
+        sim = Similarity.from_pycolmap(refit)
+        settled = _within(sim, src, tgt, max_error)
+        if np.array_equal(settled, inliers):
+            break
+        inliers = settled
     return sim, inliers
+
+
+def _within(sim: Similarity, src, tgt, max_error: float) -> np.ndarray:
+    return np.linalg.norm(sim.apply(src) - tgt, axis=1) <= max_error
 
 
 @dataclass
