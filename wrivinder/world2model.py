@@ -2,8 +2,8 @@
 
 A robust similarity (pycolmap's LO-RANSAC over 3-point samples, then Umeyama least squares
 on its inliers until they settle) maps SfM centres into a local metric frame around the
-ground truth; the score is the 67th percentile of the residuals in metres, NaN when fewer than 67 % of the photos
-registered (the paper's rule)."""
+ground truth; the score is the 67th percentile of the residuals in metres, NaN when fewer
+than 67 % of the photos registered (the paper's rule)."""
 
 from dataclasses import dataclass
 
@@ -33,10 +33,10 @@ class Similarity:
 
 def robust_similarity(src, tgt, max_error: float, seed: int = 0) -> tuple[Similarity, np.ndarray]:
     """tgt ~ s R src + t: LO-RANSAC finds the inliers, then a least-squares (Umeyama) fit to them
-    is repeated until they settle. pycolmap's robust estimate alone stops short of that fit when
-    most points are inliers: on V2's 126 cameras at a 5 m threshold it left a 2.9 % scale and 2.4 deg
-    heading error (p67 2.25 m, against 0.02 m for the inliers' own fit). Returns the similarity and
-    the inlier mask."""
+    is repeated until they settle. pycolmap's robust estimate alone ranks fits by their inlier
+    count, so a skewed fit that brings one more point within the threshold wins: on V2's 126
+    cameras at 5 m, one 6.2 m off, it returned a fit 2.9 % off in scale and 2.4 deg in turn (p67
+    2.25 m, against 0.025 m for the other 125's own fit). Returns the similarity and the inlier mask."""
     src, tgt = np.asarray(src, float), np.asarray(tgt, float)
     if len(src) < 3:
         raise ValueError(f"a similarity needs 3 or more correspondences, got {len(src)}")
