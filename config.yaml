@@ -29,7 +29,7 @@ sfm:
   graph_chain_free_below: 3    # ... or where a photo has fewer than 3 verified partners yet
   retrieval_k: 20
   vlad_words: 64
-  sequential_overlap: 16       # 8 bent synth_area_02 (forced to retrieval) in 4 of 4 mapping runs; 16: 0 of 4
+  sequential_overlap: 16       # synth_area_02 forced to retrieval: 0.025 m in 4 of 4 runs; 8: 0.087 m (session 29)
   mapper: incremental          # or global (pycolmap's GLOMAP)
   init_min_tri_angle: 4.0      # COLMAP's 16 / 0.95 / 30 register 2 of 29 photos on a forward
   init_max_forward_motion: 1.0 # street walk (Lund): too few points from the start pair
