@@ -41,7 +41,6 @@ def test_world2model_p67_in_metres_and_nan_rule():
     assert np.isnan(world2model(few, gt, images_given=40, max_error_m=1.0).p67_m)
 
 
-
 def test_one_photo_beyond_the_threshold_does_not_skew_the_fit():
     """A walk round a 74 m block with one photo 6.3 m off, under World2Model's 5 m threshold: a
     fit 1.2 % off in scale brings that photo within 5 m too, so it wins on inlier count alone
