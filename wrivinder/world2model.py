@@ -14,7 +14,7 @@ import pycolmap
 from .geodesy import LocalFrame
 
 MIN_REGISTERED_FRACTION = 0.67
-MAX_REFITS = 10  # least-squares refits of the inliers; they settle in 2-3
+MAX_REFITS = 10  # least-squares refits of the inliers; on V2's models they settle after 1-2
 
 
 @dataclass
