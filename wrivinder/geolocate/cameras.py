@@ -91,7 +91,7 @@ def fit_model_to_world(corr: Correspondences, frame: LocalFrame, up_model, metre
         sim, _ = robust_similarity(both.model, both.local, max_error_m, seed)
     except ValueError as err:
         raise StageError(f"model -> world similarity: {err}") from err
-    inliers = np.linalg.norm(sim.apply(corr.model) - corr.local, axis=1) <= max_error_m
+    residuals = np.linalg.norm(sim.apply(corr.model) - corr.local, axis=1)
     up = np.asarray(up_model, float)
     up_local = sim.rotation @ (up / np.linalg.norm(up))
     up_error = float(np.degrees(np.arccos(np.clip(up_local[2], -1.0, 1.0))))
@@ -99,8 +99,7 @@ def fit_model_to_world(corr: Correspondences, frame: LocalFrame, up_model, metre
         raise StageError(f"the model -> world similarity turns the zenith vertical {up_error:.1f} deg away from "
                          f"local up (max_up_error_deg {max_up_error_deg}); the correspondences are degenerate "
                          f"or the placement is mirrored")
-    residuals = np.linalg.norm(sim.apply(corr.model) - corr.local, axis=1)
-    return ModelToWorld(sim, frame, inliers, residuals, up_error)
+    return ModelToWorld(sim, frame, residuals <= max_error_m, residuals, up_error)
 
 
 def camera_angles(world_from_cam: np.ndarray) -> tuple[float, float, float]:
