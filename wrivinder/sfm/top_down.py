@@ -28,6 +28,7 @@ observations; cameras_gps.csv marks it ``top_down``.
 
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import cv2
@@ -105,6 +106,12 @@ class ViewGrid:
         ys = np.arange(FAR_HEIGHTS * height, NEAR_HEIGHTS * height, -pixel)
         return cls(pixel, xs, ys)
 
+    @cached_property
+    def points(self) -> np.ndarray:
+        """(H * W, 2) ground x, y of every pixel, row by row: each view drawn on the grid samples them."""
+        gx, gy = np.meshgrid(self.xs, self.ys)
+        return np.c_[gx.ravel(), gy.ravel()]
+
     def holds(self, ground_xy) -> np.ndarray:
         """Which ground points (x, y in a photo's frame) the views sample."""
         ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
@@ -160,9 +167,11 @@ class GroundFrame:
     def photo_xy(self, camera: pycolmap.Camera, ground_xy) -> np.ndarray:
         """(K, 2) photo pixels (COLMAP's convention) of ground points; NaN behind the camera."""
         ground_xy = np.asarray(ground_xy, np.float64).reshape(-1, 2)
-        in_cam = np.c_[ground_xy, np.full(len(ground_xy), -self.height)] @ self.cam_from_local.T
-        out = np.full((len(ground_xy), 2), np.nan)
+        in_cam = ground_xy @ self.cam_from_local[:, :2].T - self.height * self.cam_from_local[:, 2]
         front = in_cam[:, 2] > 0.05 * self.height
+        if front.all():  # a view's whole grid, as a rule: no copy of its half a million points
+            return np.asarray(camera.img_from_cam(in_cam))
+        out = np.full((len(ground_xy), 2), np.nan)
         if front.any():
             out[front] = np.asarray(camera.img_from_cam(in_cam[front]))
         return out
@@ -189,10 +198,10 @@ class GroundFrame:
 
 def draw_view(photo: np.ndarray, camera: pycolmap.Camera, frame: GroundFrame, grid: ViewGrid):
     """The photo's ground drawn top-down on ``grid`` (grey), and the mask of the pixels it covers."""
-    gx, gy = np.meshgrid(grid.xs, grid.ys)
-    xy = frame.photo_xy(camera, np.c_[gx.ravel(), gy.ravel()]) - 0.5  # COLMAP's pixel centres are at .5
-    map_x = np.nan_to_num(xy[:, 0], nan=-1.0).reshape(gx.shape).astype(np.float32)
-    map_y = np.nan_to_num(xy[:, 1], nan=-1.0).reshape(gx.shape).astype(np.float32)
+    xy = frame.photo_xy(camera, grid.points) - 0.5  # COLMAP's pixel centres are at .5
+    shape = (len(grid.ys), len(grid.xs))
+    map_x = np.nan_to_num(xy[:, 0], nan=-1.0).reshape(shape).astype(np.float32)
+    map_y = np.nan_to_num(xy[:, 1], nan=-1.0).reshape(shape).astype(np.float32)
     view = cv2.remap(photo, map_x, map_y, cv2.INTER_LINEAR, borderValue=0)
     covered = (map_x >= 0) & (map_y >= 0) & (map_x <= photo.shape[1] - 1) & (map_y <= photo.shape[0] - 1)
     return view, covered
@@ -452,6 +461,8 @@ def pose_on_top_down(models: list[pycolmap.Reconstruction], database, images_dir
         for k, rec in enumerate(models):
             posed = registered | {leaf.image for leaf in leaves}
             left_out = [name for name in names if name not in posed]
+            if k > 0 and rec.num_reg_images() + len(left_out) < settings.min_model_images:
+                continue  # too small to be geolocated even with every left-out photo in it (on V2: 3 photos)
             leaves += _pose_in_model(rec, k, left_out, scene, Path(images_dir), settings, rng, pool)
     return leaves
 
@@ -485,6 +496,8 @@ def _pose_in_model(rec, k, left_out, scene: _LeftOut, images_dir, settings, rng,
         neighbours = [neighbour for neighbour in pool.map(lambda name: views.neighbour(name, grid),
                                                           [name for name in near if level(views.frame(name))])
                       if pairs or neighbour.off_ground_share <= MAX_OFF_GROUND_SHARE]  # views alone: on ground
+        if not neighbours:
+            continue
         for neighbour in neighbours:  # FLANN builds its trees from the C library's one random
             neighbour.features.index()  # sequence: here, in order, so that a run is repeatable
         found = pose_from_views(cv2.imread(str(images_dir / photo), cv2.IMREAD_GRAYSCALE), camera, neighbours, grid,
