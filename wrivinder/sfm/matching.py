@@ -21,6 +21,8 @@ matched only where a keypoint of the photo between them is matched in both its p
 ``graph_chain_free_below`` partners yet: on V2, 2,280 pairs -> 1,768, 6 of 769 verified pairs
 lost (none with 30 inliers or more), 145 of 150 photos posed as before.
 Above ``exhaustive_max_images``, VLAD retrieval plus sequential neighbours.
+Listed pairs are matched as COLMAP matches them, by ``descriptor_index``, which builds each photo's
+descriptor index once for all the graph's rounds (on V2 matching 118 -> 87 s, session 30).
 """
 
 import shutil
@@ -30,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import pycolmap
 
+from .descriptor_index import IndexMatcher
 from .pairs import (
     exhaustive_pairs,
     keypoint_chained,
@@ -78,12 +81,9 @@ def match_all(database, threads: int, seed: int) -> None:
 
 
 def match_listed(database, pairs, pairs_file: Path, threads: int, seed: int) -> None:
-    """Match and verify the name pairs ``pairs`` into ``database``."""
-    pairs_file.write_text("".join(f"{a} {b}\n" for a, b in pairs))
-    pairing = pycolmap.ImportedPairingOptions()
-    pairing.match_list_path = pairs_file
-    pycolmap.match_image_pairs(database, matching_options=_matching(threads), pairing_options=pairing,
-                               verification_options=_verification(seed), device=pycolmap.Device.cpu)
+    """Match and verify the name pairs ``pairs`` into ``database``, as COLMAP does
+    (``descriptor_index``)."""
+    IndexMatcher(database, threads).match(pairs, pairs_file, _verification(seed))
 
 
 def named_pair_values(database, read) -> list[tuple[str, str, object]]:
@@ -233,9 +233,10 @@ def grow_pairs(database, names, work: Path, settings: SfmSettings) -> MatchRepor
         seed |= in_order
         method += f"+sequential{settings.graph_sequential_overlap}"
     matched, new, rounds = set(), seed, 0
+    matcher = IndexMatcher(database, settings.threads)  # each photo's index built once for every round
     while new and rounds < settings.max_graph_rounds:
         rounds += 1
-        match_listed(database, sorted(new), work / f"pairs{rounds}.txt", settings.threads, settings.seed)
+        matcher.match(sorted(new), work / f"pairs{rounds}.txt", _verification(settings.seed))
         matched |= new
         verified = verified_pair_matches(database)
         new = two_hop_pairs([(a, b, len(m)) for a, b, m in verified], settings.graph_max_partners) - matched
