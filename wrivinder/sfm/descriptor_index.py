@@ -74,8 +74,7 @@ class IndexMatcher:
         self._descriptors, self._indices = {}, {}
 
     def _index_photos(self, db, image_ids) -> None:
-        """Read and index the photos not indexed yet, faiss's k-means on every thread."""
-        faiss.omp_set_num_threads(self.threads)
+        """Read and index the photos not indexed yet."""
         for image_id in image_ids:
             if image_id not in self._indices:
                 self._descriptors[image_id] = np.asarray(db.read_descriptors(image_id).data)
@@ -97,8 +96,9 @@ class IndexMatcher:
             id_pairs = [(ids[a], ids[b]) for a, b in pairs]
             before = faiss.omp_get_max_threads()
             try:
+                faiss.omp_set_num_threads(self.threads)  # faiss's k-means on every thread, one index at a time
                 self._index_photos(db, sorted({image_id for pair in id_pairs for image_id in pair}))
-                faiss.omp_set_num_threads(1)
+                faiss.omp_set_num_threads(1)  # then one thread a pair
                 with ThreadPoolExecutor(self.threads) as pool:
                     found = list(pool.map(self._pair_matches, id_pairs))
             finally:
